@@ -1,0 +1,153 @@
+// `gapps eval FILE NAME=VALUE ...` and `gapps eval FILE --csv IN.csv`: the
+// reference evaluator on one or many input vectors.
+#include <fmt/format.h>
+
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "../eval.h"
+#include "commands.h"
+
+namespace gapps::driver {
+
+namespace {
+
+struct EvalOptions {
+  CommonOptions common;
+  std::vector<std::string> assigns;
+  std::string csv;
+};
+
+std::vector<std::string> splitCsv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cur;
+  for (char c : line) {
+    if (c == ',') {
+      cells.push_back(cur);
+      cur.clear();
+    } else if (c != '\r') {
+      cur += c;
+    }
+  }
+  cells.push_back(cur);
+  for (auto& s : cells) {
+    size_t b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+    s = b == std::string::npos ? "" : s.substr(b, e - b + 1);
+  }
+  return cells;
+}
+
+int runOne(const Program& p, const EvalOptions& o) {
+  std::vector<i128> in(p.inputs().size(), 0);
+  bool bad = false;
+  for (const std::string& a : o.assigns) {
+    size_t eq = a.find('=');
+    if (eq == std::string::npos) {
+      std::cerr << fmt::format("gapps eval: '{}' is not NAME=VALUE\n", a);
+      bad = true;
+      continue;
+    }
+    std::string name = a.substr(0, eq);
+    int i = p.module->inputIndex(name);
+    if (i < 0) {
+      std::cerr << fmt::format("gapps eval: '{}' is not an input of '{}'\n", name, p.module->name);
+      bad = true;
+      continue;
+    }
+    std::string err = parseInputValue(p.inputs()[static_cast<size_t>(i)], a.substr(eq + 1), &in[static_cast<size_t>(i)]);
+    if (!err.empty()) {
+      std::cerr << "gapps eval: " << err << "\n";
+      bad = true;
+    }
+  }
+  if (bad) return 2;
+  Evaluator ev(p);
+  EvalResult r = ev.run(in);
+  for (size_t f = 0; f < p.fields().size(); ++f)
+    std::cout << p.fields()[f].name << "=" << ev.format(f, r.fields[f]) << "\n";
+  std::cout << "pair=" << (r.pair < 0 ? std::string("-") : std::to_string(r.pair)) << "\n";
+  std::cout << "error=" << (r.error ? "true" : "false") << "\n";
+  return 0;
+}
+
+int runCsv(const Program& p, const std::string& path) {
+  std::ifstream f(path);
+  if (!f) {
+    std::cerr << fmt::format("gapps eval: cannot open '{}'\n", path);
+    return 2;
+  }
+  std::string line;
+  if (!std::getline(f, line)) {
+    std::cerr << fmt::format("{}:1:1: error: the CSV file is empty: it needs a header of input names\n", path);
+    return 1;
+  }
+  std::vector<std::string> header = splitCsv(line);
+  std::vector<int> col;
+  for (size_t c = 0; c < header.size(); ++c) {
+    int i = p.module->inputIndex(header[c]);
+    if (i < 0) {
+      std::cerr << fmt::format("{}:1:{}: error: '{}' is not an input of '{}'\n", path, c + 1, header[c], p.module->name);
+      return 1;
+    }
+    col.push_back(i);
+  }
+  // Parse everything first: nothing is printed for a file with an error.
+  std::vector<std::vector<i128>> rows;
+  int lineNo = 1;
+  while (std::getline(f, line)) {
+    ++lineNo;
+    if (line.empty() || line == "\r") continue;
+    std::vector<std::string> cells = splitCsv(line);
+    if (cells.size() != header.size()) {
+      std::cerr << fmt::format("{}:{}:1: error: {} cells, but the header has {}\n", path, lineNo, cells.size(),
+                               header.size());
+      return 1;
+    }
+    std::vector<i128> in(p.inputs().size(), 0);
+    for (size_t c = 0; c < cells.size(); ++c) {
+      std::string err = parseInputValue(p.inputs()[static_cast<size_t>(col[c])], cells[c], &in[static_cast<size_t>(col[c])]);
+      if (!err.empty()) {
+        std::cerr << fmt::format("{}:{}:{}: error: {}\n", path, lineNo, c + 1, err);
+        return 1;
+      }
+    }
+    rows.push_back(std::move(in));
+  }
+  Evaluator ev(p);
+  std::string out;
+  for (const auto& fd : p.fields()) out += fd.name + ",";
+  out += "pair,error\n";
+  for (const auto& in : rows) {
+    EvalResult r = ev.run(in);
+    for (size_t fi = 0; fi < p.fields().size(); ++fi) out += ev.format(fi, r.fields[fi]) + ",";
+    out += (r.pair < 0 ? std::string("-") : std::to_string(r.pair)) + "," + (r.error ? "true" : "false") + "\n";
+  }
+  std::cout << out;
+  return 0;
+}
+
+}  // namespace
+
+void registerEval(CLI::App& app, int& exitCode) {
+  auto* o = new EvalOptions;  // lives as long as the process
+  CLI::App* sub = app.add_subcommand("eval", "run the reference evaluator on input vectors");
+  addCommonOptions(sub, o->common);
+  sub->add_option("ASSIGN", o->assigns, "input values as NAME=VALUE (inputs not named are 0 or false)");
+  sub->add_option("--csv", o->csv, "a CSV file: a header of input names, then one vector a line");
+  sub->callback([o, &exitCode] {
+    if (!o->csv.empty() && !o->assigns.empty()) {
+      std::cerr << "gapps eval: give NAME=VALUE assignments or --csv, not both\n";
+      exitCode = 2;
+      return;
+    }
+    auto c = compileOrReport(o->common);
+    if (!c) {
+      exitCode = 1;
+      return;
+    }
+    exitCode = o->csv.empty() ? runOne(*c->program, *o) : runCsv(*c->program, o->csv);
+  });
+}
+
+}  // namespace gapps::driver

@@ -1,0 +1,34 @@
+// The `gapps` command line: shared options and the registration of each command.
+//
+// Each command lives in a file of its own (cmd_*.cpp) and registers a CLI11
+// subcommand whose callback sets the process exit code: 0 success, 1 a compile
+// error or failed check, 2 bad usage.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+
+#include "../compile.h"
+
+namespace gapps::driver {
+
+struct CommonOptions {
+  std::string file;
+  int maxDepth = 256;
+  size_t maxPairs = 1000000;
+  bool strict = false;
+};
+
+// Adds FILE and --max-depth/--max-pairs/--strict to a subcommand.
+void addCommonOptions(CLI::App* sub, CommonOptions& o);
+// Compiles o.file and prints its diagnostics to stderr; nullptr on error.
+std::unique_ptr<Compilation> compileOrReport(const CommonOptions& o);
+
+// Each command registers itself; `exitCode` is set by its callback.
+void registerReduce(CLI::App& app, int& exitCode);
+void registerEval(CLI::App& app, int& exitCode);
+
+extern const char* const kVersion;
+
+}  // namespace gapps::driver

@@ -1,0 +1,34 @@
+// Shared options of the gapps commands: see commands.h.
+#include <iostream>
+
+#include "commands.h"
+
+namespace gapps::driver {
+
+const char* const kVersion = "0.1.0";
+
+void addCommonOptions(CLI::App* sub, CommonOptions& o) {
+  sub->add_option("FILE", o.file, "the .gapps program")->required();
+  sub->add_option("--max-depth", o.maxDepth, "nested rule applications allowed (default 256)")
+      ->check(CLI::Range(1, 1000000));
+  sub->add_option("--max-pairs", o.maxPairs, "pairs allowed in any intermediate program (default 1000000)")
+      ->check(CLI::Range(static_cast<size_t>(1), static_cast<size_t>(1) << 40));
+  sub->add_flag("--strict", o.strict, "treat warnings (a goal no rule matches, a value that wraps) as errors");
+}
+
+std::unique_ptr<Compilation> compileOrReport(const CommonOptions& o) {
+  CompileOptions co;
+  co.reduce.maxDepth = o.maxDepth;
+  co.reduce.maxPairs = o.maxPairs;
+  co.strict = o.strict;
+  auto c = compileFile(o.file, co);
+  std::cerr << c->diags.render();
+  if (!c->ok()) {
+    std::cerr << "gapps: " << c->diags.errorCount() << " error" << (c->diags.errorCount() == 1 ? "" : "s")
+              << ", nothing written\n";
+    return nullptr;
+  }
+  return c;
+}
+
+}  // namespace gapps::driver

@@ -1,0 +1,28 @@
+// gapps: the command-line driver. Parses the command line with CLI11 and runs
+// one command; the commands are registered by their own files (cmd_*.cpp).
+#include <iostream>
+
+#include "commands.h"
+
+int main(int argc, char** argv) {
+  using namespace gapps::driver;
+  CLI::App app{"gapps: compiles Gapps goal-reduction programs (Kaelbling, AAAI-88) to digital logic"};
+  app.set_version_flag("--version", std::string("gapps ") + kVersion);
+  app.require_subcommand(1);
+  int exitCode = 0;
+  registerReduce(app, exitCode);
+  registerEval(app, exitCode);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  return exitCode;
+}

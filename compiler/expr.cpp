@@ -1,0 +1,388 @@
+// The expression DAG: construction with simplification, exact semantics, printing.
+//
+// make() is the only constructor. Rewrites it applies, each exact under the
+// integer semantics of LANGUAGE.md:
+//   op(c1..cn)            -> c                 all operands constant
+//   int node, lo == hi    -> lo                the range decides the value
+//   (= x x) (<= x x)      -> true; (/= x x) (< x x) -> false
+//   (< a b), hi(a)<lo(b)  -> true, and the like for every comparison by ranges
+//   (not (not x)) -> x;  (not (< a b)) -> (<= b a);  (not (= a b)) -> (/= a b) ...
+//   (and ... false ...) -> false; true operands dropped; duplicates dropped;
+//   x and (not x) together -> false; nested ands flattened (up to kFlatten operands);
+//   or: the duals;  (if c a a) -> a;  (if true a b) -> a;  (if c true false) -> c
+// Each rewrite is O(operands) plus one hash lookup.
+#include "expr.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <unordered_set>
+
+namespace gapps {
+
+namespace {
+constexpr size_t kFlatten = 64;
+constexpr NodeId kTagBool = -2, kTagStr = -3;
+}  // namespace
+
+const char* opName(Op op) {
+  switch (op) {
+    case Op::Const: return "const";
+    case Op::Input: return "input";
+    case Op::Add: return "+";
+    case Op::Sub: return "-";
+    case Op::Neg: return "-";
+    case Op::Mul: return "*";
+    case Op::Abs: return "abs";
+    case Op::Min: return "min";
+    case Op::Max: return "max";
+    case Op::Shl: return "shl";
+    case Op::Shr: return "shr";
+    case Op::BitAnd: return "bitand";
+    case Op::BitOr: return "bitor";
+    case Op::BitXor: return "bitxor";
+    case Op::BitNot: return "bitnot";
+    case Op::Eq: return "=";
+    case Op::Ne: return "/=";
+    case Op::Lt: return "<";
+    case Op::Le: return "<=";
+    case Op::And: return "and";
+    case Op::Or: return "or";
+    case Op::Not: return "not";
+    case Op::Xor: return "xor";
+    case Op::Mux: return "if";
+  }
+  return "?";
+}
+
+ValueType ValueType::range(i128 lo, i128 hi) {
+  ValueType t;
+  t.kind = VType::Int;
+  t.lo = lo;
+  t.hi = hi;
+  t.isSigned = lo < 0;
+  t.width = t.isSigned ? signedWidth(lo, hi) : unsignedWidth(hi);
+  return t;
+}
+
+ValueType ValueType::declared(int width, bool isSigned) {
+  ValueType t = isSigned ? range(-pow2(width - 1), pow2(width - 1) - 1) : range(0, pow2(width) - 1);
+  t.width = width;
+  return t;
+}
+
+size_t ExprDag::KeyHash::operator()(const Key& k) const {
+  uint64_t h = static_cast<uint64_t>(k.op) * 0x9e3779b97f4a7c15ULL;
+  h ^= static_cast<uint64_t>(k.value) + (h << 6) + (h >> 2);
+  h ^= static_cast<uint64_t>(k.value >> 64) + (h << 6) + (h >> 2);
+  for (NodeId a : k.args) h ^= static_cast<uint64_t>(a) + 0x9e3779b9 + (h << 6) + (h >> 2);
+  return h;
+}
+
+NodeId ExprDag::intern(Node&& n) {
+  Key key{n.op, n.args, n.value};
+  if (n.op == Op::Const)
+    key.args = n.type.kind == VType::Bool ? std::vector<NodeId>{kTagBool}
+               : n.type.kind == VType::Str ? std::vector<NodeId>{kTagStr}
+                                           : std::vector<NodeId>{};
+  auto it = table_.find(key);
+  if (it != table_.end()) return it->second;
+  NodeId id = static_cast<NodeId>(nodes_.size());
+  nodes_.push_back(std::move(n));
+  table_.emplace(std::move(key), id);
+  return id;
+}
+
+NodeId ExprDag::lookup(Op op, const std::vector<NodeId>& args, i128 value) const {
+  auto it = table_.find(Key{op, args, value});
+  return it == table_.end() ? kNoNode : it->second;
+}
+
+NodeId ExprDag::addInput(ValueType t) {
+  Node n{Op::Input, t, {}, inputs_++};
+  return intern(std::move(n));
+}
+
+NodeId ExprDag::constInt(i128 v) { return intern(Node{Op::Const, ValueType::range(v, v), {}, v}); }
+NodeId ExprDag::constBool(bool b) { return intern(Node{Op::Const, ValueType::boolean(), {}, b ? 1 : 0}); }
+NodeId ExprDag::constStr(const std::string& s) {
+  auto it = stringIds_.find(s);
+  i128 id;
+  if (it == stringIds_.end()) {
+    id = static_cast<i128>(strings_.size());
+    strings_.push_back(s);
+    stringIds_.emplace(s, id);
+  } else {
+    id = it->second;
+  }
+  return intern(Node{Op::Const, ValueType::string(), {}, id});
+}
+
+i128 ExprDag::apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& /*resultType*/,
+                    const std::vector<ValueType>& argTypes) {
+  switch (op) {
+    case Op::Const:
+    case Op::Input: return 0;
+    case Op::Add: return a[0] + a[1];
+    case Op::Sub: return a[0] - a[1];
+    case Op::Neg: return -a[0];
+    case Op::Mul: return a[0] * a[1];
+    case Op::Abs: return a[0] < 0 ? -a[0] : a[0];
+    case Op::Min: return std::min(a[0], a[1]);
+    case Op::Max: return std::max(a[0], a[1]);
+    case Op::Shl: return a[0] * pow2(static_cast<int>(k));
+    case Op::Shr: return a[0] >> static_cast<int>(k);  // arithmetic: floor(a / 2^k)
+    case Op::BitAnd: return a[0] & a[1];
+    case Op::BitOr: return a[0] | a[1];
+    case Op::BitXor: return a[0] ^ a[1];
+    case Op::BitNot:
+      return argTypes[0].isSigned ? -a[0] - 1 : pow2(argTypes[0].width) - 1 - a[0];
+    case Op::Eq: return a[0] == a[1];
+    case Op::Ne: return a[0] != a[1];
+    case Op::Lt: return a[0] < a[1];
+    case Op::Le: return a[0] <= a[1];
+    case Op::And:
+      for (i128 v : a)
+        if (!v) return 0;
+      return 1;
+    case Op::Or:
+      for (i128 v : a)
+        if (v) return 1;
+      return 0;
+    case Op::Not: return !a[0];
+    case Op::Xor: return (a[0] != 0) != (a[1] != 0);
+    case Op::Mux: return a[0] ? a[1] : a[2];
+  }
+  return 0;
+}
+
+// The node for (not a) if it already exists, without creating it.
+NodeId ExprDag::complementOf(NodeId a) const {
+  const Node& n = nodes_[a];
+  switch (n.op) {
+    case Op::Not: return n.args[0];
+    case Op::Eq: return lookup(Op::Ne, n.args, 0);
+    case Op::Ne: return lookup(Op::Eq, n.args, 0);
+    case Op::Lt: return lookup(Op::Le, {n.args[1], n.args[0]}, 0);
+    case Op::Le: return lookup(Op::Lt, {n.args[1], n.args[0]}, 0);
+    default: return lookup(Op::Not, {a}, 0);
+  }
+}
+
+NodeId ExprDag::makeBoolNary(Op op, std::vector<NodeId> args) {
+  const bool isAnd = op == Op::And;
+  std::vector<NodeId> flat;
+  std::unordered_set<NodeId> seen;
+  // Absorbing element: false for and, true for or.
+  auto absorbing = [&](NodeId x) { return isAnd ? isFalse(x) : isTrue(x); };
+  auto identity = [&](NodeId x) { return isAnd ? isTrue(x) : isFalse(x); };
+  auto push = [&](NodeId x) -> bool {
+    if (absorbing(x)) return false;
+    if (identity(x)) return true;
+    if (!seen.insert(x).second) return true;
+    flat.push_back(x);
+    return true;
+  };
+  for (NodeId a : args) {
+    const Node& n = nodes_[a];
+    if (n.op == op && flat.size() + n.args.size() <= kFlatten) {
+      for (NodeId b : n.args)
+        if (!push(b)) return constBool(!isAnd);
+    } else if (!push(a)) {
+      return constBool(!isAnd);
+    }
+  }
+  for (NodeId x : flat) {
+    NodeId c = complementOf(x);
+    if (c != kNoNode && seen.count(c)) return constBool(!isAnd);
+  }
+  if (flat.empty()) return constBool(isAnd);
+  if (flat.size() == 1) return flat[0];
+  return intern(Node{op, ValueType::boolean(), std::move(flat), 0});
+}
+
+NodeId ExprDag::mkAnd(std::vector<NodeId> args) { return makeBoolNary(Op::And, std::move(args)); }
+NodeId ExprDag::mkOr(std::vector<NodeId> args) { return makeBoolNary(Op::Or, std::move(args)); }
+NodeId ExprDag::mkNot(NodeId a) {
+  std::string err;
+  return make(Op::Not, {a}, &err);
+}
+
+static bool sameKind(const ValueType& a, const ValueType& b) { return a.kind == b.kind; }
+
+NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
+  if (op == Op::And || op == Op::Or) return makeBoolNary(op, std::move(args));
+  std::vector<ValueType> t;
+  bool allConst = true;
+  for (NodeId a : args) {
+    t.push_back(nodes_[a].type);
+    allConst = allConst && nodes_[a].op == Op::Const;
+  }
+  ValueType rt;
+  switch (op) {
+    case Op::Add: rt = ValueType::range(t[0].lo + t[1].lo, t[0].hi + t[1].hi); break;
+    case Op::Sub: rt = ValueType::range(t[0].lo - t[1].hi, t[0].hi - t[1].lo); break;
+    case Op::Neg: rt = ValueType::range(-t[0].hi, -t[0].lo); break;
+    case Op::Mul: {
+      i128 p[4];
+      if (!mulChecked(t[0].lo, t[1].lo, &p[0]) || !mulChecked(t[0].lo, t[1].hi, &p[1]) ||
+          !mulChecked(t[0].hi, t[1].lo, &p[2]) || !mulChecked(t[0].hi, t[1].hi, &p[3])) {
+        *err = "the product needs more than 64 bits";
+        return kNoNode;
+      }
+      rt = ValueType::range(*std::min_element(p, p + 4), *std::max_element(p, p + 4));
+      break;
+    }
+    case Op::Abs:
+      if (t[0].lo >= 0) return args[0];
+      rt = t[0].hi <= 0 ? ValueType::range(-t[0].hi, -t[0].lo)
+                        : ValueType::range(0, std::max(-t[0].lo, t[0].hi));
+      break;
+    case Op::Min:
+      if (args[0] == args[1] || t[0].hi <= t[1].lo) return args[0];
+      if (t[1].hi <= t[0].lo) return args[1];
+      rt = ValueType::range(std::min(t[0].lo, t[1].lo), std::min(t[0].hi, t[1].hi));
+      break;
+    case Op::Max:
+      if (args[0] == args[1] || t[0].lo >= t[1].hi) return args[0];
+      if (t[1].lo >= t[0].hi) return args[1];
+      rt = ValueType::range(std::max(t[0].lo, t[1].lo), std::max(t[0].hi, t[1].hi));
+      break;
+    case Op::Shl: {
+      i128 lo, hi;
+      if (k > 64 || !shlChecked(t[0].lo, k, &lo) || !shlChecked(t[0].hi, k, &hi)) {
+        *err = "the shifted value needs more than 64 bits";
+        return kNoNode;
+      }
+      if (k == 0) return args[0];
+      rt = ValueType::range(lo, hi);
+      break;
+    }
+    case Op::Shr:
+      if (k == 0) return args[0];
+      rt = ValueType::range(t[0].lo >> std::min(k, 126), t[0].hi >> std::min(k, 126));
+      break;
+    case Op::BitAnd:
+    case Op::BitOr:
+    case Op::BitXor: {
+      bool sgn = t[0].isSigned || t[1].isSigned;
+      int w = 0;
+      for (const ValueType& x : t) w = std::max(w, sgn && !x.isSigned ? x.width + 1 : x.width);
+      rt = ValueType::declared(w, sgn);
+      break;
+    }
+    case Op::BitNot:
+      rt = t[0].isSigned ? ValueType::range(-t[0].hi - 1, -t[0].lo - 1)
+                         : ValueType::range(pow2(t[0].width) - 1 - t[0].hi, pow2(t[0].width) - 1 - t[0].lo);
+      break;
+    case Op::Eq:
+    case Op::Ne:
+    case Op::Lt:
+    case Op::Le: {
+      if (!sameKind(t[0], t[1])) {
+        *err = "operands of a comparison must have the same type";
+        return kNoNode;
+      }
+      rt = ValueType::boolean();
+      const bool eq = op == Op::Eq, ne = op == Op::Ne, lt = op == Op::Lt;
+      if (args[0] == args[1]) return constBool(eq || op == Op::Le);
+      if (t[0].kind == VType::Int) {
+        // Decided by the ranges: exact, and a common case after parameter binding.
+        if (t[0].hi < t[1].lo) return constBool(!eq);            // a < b always
+        if (t[0].lo > t[1].hi) return constBool(ne);             // a > b always
+        if (op == Op::Le && t[0].hi <= t[1].lo) return constBool(true);
+        if (lt && t[0].lo >= t[1].hi) return constBool(false);
+      }
+      break;
+    }
+    case Op::Not: {
+      const Node& n = nodes_[args[0]];
+      rt = ValueType::boolean();
+      switch (n.op) {
+        case Op::Not: return n.args[0];
+        case Op::Eq: return make(Op::Ne, n.args, err);
+        case Op::Ne: return make(Op::Eq, n.args, err);
+        case Op::Lt: return make(Op::Le, {n.args[1], n.args[0]}, err);
+        case Op::Le: return make(Op::Lt, {n.args[1], n.args[0]}, err);
+        default: break;
+      }
+      break;
+    }
+    case Op::Xor:
+      rt = ValueType::boolean();
+      if (args[0] == args[1]) return constBool(false);
+      if (isFalse(args[0])) return args[1];
+      if (isFalse(args[1])) return args[0];
+      break;
+    case Op::Mux: {
+      if (isTrue(args[0])) return args[1];
+      if (isFalse(args[0])) return args[2];
+      if (args[1] == args[2]) return args[1];
+      if (!sameKind(t[1], t[2])) {
+        *err = "the branches of 'if' must have the same type";
+        return kNoNode;
+      }
+      if (t[1].kind == VType::Bool) {
+        if (isTrue(args[1]) && isFalse(args[2])) return args[0];
+        if (isFalse(args[1]) && isTrue(args[2])) return mkNot(args[0]);
+        rt = ValueType::boolean();
+      } else if (t[1].kind == VType::Str) {
+        rt = ValueType::string();
+      } else {
+        rt = ValueType::range(std::min(t[1].lo, t[2].lo), std::max(t[1].hi, t[2].hi));
+      }
+      break;
+    }
+    case Op::Const:
+    case Op::Input:
+    case Op::And:
+    case Op::Or: break;
+  }
+  if (rt.kind == VType::Int && rt.width > 64) {
+    *err = fmt::format("the value's range [{}, {}] needs {} bits, more than 64", toString(rt.lo),
+                       toString(rt.hi), rt.width);
+    return kNoNode;
+  }
+  if (allConst) {
+    std::vector<i128> v;
+    for (NodeId a : args) v.push_back(nodes_[a].value);
+    i128 r = apply(op, v, k, rt, t);
+    if (rt.kind == VType::Bool) return constBool(r != 0);
+    if (rt.kind == VType::Str) return intern(Node{Op::Const, ValueType::string(), {}, r});
+    return constInt(r);
+  }
+  if (rt.kind == VType::Int && rt.lo == rt.hi) return constInt(rt.lo);
+  Node n{op, rt, std::move(args), (op == Op::Shl || op == Op::Shr) ? k : 0};
+  return intern(std::move(n));
+}
+
+std::string ExprDag::print(NodeId id, const std::vector<std::string>& inputNames,
+                           const std::unordered_map<NodeId, std::string>* named) const {
+  const Node& n = nodes_[id];
+  if (named) {
+    auto it = named->find(id);
+    if (it != named->end()) return it->second;
+  }
+  switch (n.op) {
+    case Op::Const:
+      if (n.type.kind == VType::Bool) return n.value ? "true" : "false";
+      if (n.type.kind == VType::Str) {
+        std::string s = "\"";
+        for (char c : strings_[static_cast<size_t>(n.value)]) {
+          if (c == '"' || c == '\\') s += '\\';
+          s += c;
+        }
+        return s + "\"";
+      }
+      return toString(n.value);
+    case Op::Input: return inputNames[static_cast<size_t>(n.value)];
+    default: break;
+  }
+  std::string s = "(";
+  s += opName(n.op);
+  for (NodeId a : n.args) s += " " + print(a, inputNames, named);
+  if (n.op == Op::Shl || n.op == Op::Shr) s += " " + toString(n.value);
+  return s + ")";
+}
+
+}  // namespace gapps

@@ -1,0 +1,67 @@
+// Exact integers: see int128.h.
+#include "int128.h"
+
+#include <algorithm>
+
+namespace gapps {
+
+std::string toString(i128 v) {
+  if (v == 0) return "0";
+  bool neg = v < 0;
+  // Negate through unsigned so that the minimum value is handled.
+  unsigned __int128 u = neg ? -static_cast<unsigned __int128>(v) : static_cast<unsigned __int128>(v);
+  std::string s;
+  while (u > 0) {
+    s.push_back(static_cast<char>('0' + static_cast<int>(u % 10)));
+    u /= 10;
+  }
+  if (neg) s.push_back('-');
+  std::reverse(s.begin(), s.end());
+  return s;
+}
+
+std::optional<i128> parseDecimal(const std::string& s) {
+  size_t i = 0;
+  bool neg = false;
+  if (i < s.size() && (s[i] == '-' || s[i] == '+')) neg = s[i++] == '-';
+  if (i >= s.size()) return std::nullopt;
+  i128 v = 0;
+  const i128 limit = pow2(126);
+  for (; i < s.size(); ++i) {
+    if (s[i] < '0' || s[i] > '9') return std::nullopt;
+    v = v * 10 + (s[i] - '0');
+    if (v > limit) return std::nullopt;
+  }
+  return neg ? -v : v;
+}
+
+int signedWidth(i128 lo, i128 hi) {
+  for (int n = 1; n < 127; ++n)
+    if (lo >= -pow2(n - 1) && hi <= pow2(n - 1) - 1) return n;
+  return 127;
+}
+
+int unsignedWidth(i128 hi) {
+  for (int n = 1; n < 127; ++n)
+    if (hi <= pow2(n) - 1) return n;
+  return 127;
+}
+
+i128 wrapTo(i128 v, int width, bool isSigned) {
+  unsigned __int128 mask = (static_cast<unsigned __int128>(1) << width) - 1;
+  unsigned __int128 u = static_cast<unsigned __int128>(v) & mask;
+  if (isSigned && width > 0 && (u >> (width - 1)) & 1) return static_cast<i128>(u) - pow2(width);
+  return static_cast<i128>(u);
+}
+
+bool mulChecked(i128 a, i128 b, i128* out) { return !__builtin_mul_overflow(a, b, out); }
+
+bool shlChecked(i128 a, int k, i128* out) {
+  if (k >= 126) {
+    *out = 0;
+    return a == 0;
+  }
+  return mulChecked(a, pow2(k), out);
+}
+
+}  // namespace gapps

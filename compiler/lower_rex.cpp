@@ -1,0 +1,243 @@
+// Rex lowering: see lower_rex.h.
+//
+//   (f a1 .. an)   a defrex call: heads of f tried in source order; the first whose
+//                  arguments unify with a1..an gives its body, instantiated with the
+//                  bindings (Rex parameters bound to the argument expressions), and
+//                  lowered in turn; expansion depth is limited to kMaxRexDepth
+//   (+ a b c)      -> (+ (+ a b) c), and likewise for * min max bit ops
+//   (> a b)        -> (< b a);  (>= a b) -> (<= b a);  (!= a b) -> (/= a b)
+// Cost: O(size of the term) per distinct term, thanks to the caches.
+#include "lower_rex.h"
+
+#include <fmt/format.h>
+
+namespace gapps {
+
+RexLowering::RexLowering(const Module& mod, ExprDag& dag, TermArena& terms, DiagEngine& diags)
+    : mod_(mod), dag_(dag), terms_(terms), diags_(diags) {
+  for (const InputDecl& in : mod_.inputs) inputNodes_.push_back(dag_.addInput(in.type.valueType()));
+}
+
+std::string RexLowering::typeName(NodeId n) const {
+  const ValueType& t = dag_.node(n).type;
+  switch (t.kind) {
+    case VType::Bool: return "bool";
+    case VType::Str: return "string";
+    case VType::Int: return fmt::format("int in [{}, {}]", toString(t.lo), toString(t.hi));
+  }
+  return "?";
+}
+
+bool RexLowering::expectKind(const Term* at, NodeId n, VType kind, const char* what) {
+  if (n == kNoNode) return false;
+  if (dag_.node(n).type.kind == kind) return true;
+  const char* want = kind == VType::Bool ? "bool" : kind == VType::Int ? "an integer" : "a string";
+  diags_.error(at->loc, fmt::format("{} must be {}, but '{}' is {}", what, want, toString(at), typeName(n)),
+               callChain_);
+  return false;
+}
+
+NodeId RexLowering::make(const Term* at, Op op, std::vector<NodeId> args, int k) {
+  for (NodeId a : args)
+    if (a == kNoNode) return kNoNode;
+  std::string err;
+  NodeId n = dag_.make(op, std::move(args), &err, k);
+  if (n == kNoNode) diags_.error(at->loc, fmt::format("in '{}': {}", toString(at), err), callChain_);
+  return n;
+}
+
+NodeId RexLowering::lower(const Term* t) {
+  auto p = byPtr_.find(t);
+  if (p != byPtr_.end()) return p->second;
+  NodeId n;
+  auto v = byValue_.find(t);
+  if (v != byValue_.end()) {
+    n = v->second;
+  } else {
+    n = lowerUncached(t);
+    // Errors inside a defrex body depend on the call chain only for the notes; the
+    // value is the same, so the result is cached either way.
+    byValue_.emplace(t, n);
+  }
+  byPtr_.emplace(t, n);
+  return n;
+}
+
+NodeId RexLowering::lowerBool(const Term* t) {
+  if (t->kind == TermKind::Int && (t->ival == 0 || t->ival == 1)) return dag_.constBool(t->ival == 1);
+  NodeId n = lower(t);
+  if (!expectKind(t, n, VType::Bool, "a condition")) return kNoNode;
+  return n;
+}
+
+NodeId RexLowering::lowerUncached(const Term* t) {
+  switch (t->kind) {
+    case TermKind::Int: return dag_.constInt(t->ival);
+    case TermKind::Str: {
+      auto it = stringLocs_.find(*t->name);
+      if (it == stringLocs_.end() || t->loc < it->second) stringLocs_[*t->name] = t->loc;
+      return dag_.constStr(*t->name);
+    }
+    case TermKind::Var:
+      diags_.error(t->loc, fmt::format("compile-time variable '{}' is still unbound where its value is needed",
+                                       t->name ? *t->name : "?"),
+                   callChain_);
+      return kNoNode;
+    case TermKind::Sym: {
+      const std::string& n = *t->name;
+      if (n == "true") return dag_.constBool(true);
+      if (n == "false") return dag_.constBool(false);
+      int i = mod_.inputIndex(n);
+      if (i >= 0) return inputNodes_[static_cast<size_t>(i)];
+      diags_.error(t->loc, fmt::format("'{}' is not a Rex value here: not an input, constant or bound parameter", n),
+                   callChain_);
+      return kNoNode;
+    }
+    case TermKind::List: break;
+  }
+  const std::string& op = t->head();
+  const std::vector<const Term*>& k = t->kids;
+  size_t argc = k.size() - 1;
+  auto ints = [&](size_t from) {
+    std::vector<NodeId> v;
+    for (size_t i = from; i < k.size(); ++i) {
+      NodeId n = lower(k[i]);
+      v.push_back(expectKind(k[i], n, VType::Int, fmt::format("an operand of '{}'", op).c_str()) ? n : kNoNode);
+    }
+    return v;
+  };
+  auto bools = [&](size_t from) {
+    std::vector<NodeId> v;
+    for (size_t i = from; i < k.size(); ++i) {
+      NodeId n = lowerBool(k[i]);
+      v.push_back(n);
+    }
+    return v;
+  };
+  auto fold = [&](Op o, std::vector<NodeId> v) {
+    NodeId acc = v[0];
+    for (size_t i = 1; i < v.size(); ++i) acc = make(t, o, {acc, v[i]});
+    return acc;
+  };
+  if (op == "+") {
+    auto v = ints(1);
+    return v.size() == 1 ? v[0] : fold(Op::Add, v);
+  }
+  if (op == "-") {
+    auto v = ints(1);
+    return argc == 1 ? make(t, Op::Neg, v) : make(t, Op::Sub, v);
+  }
+  if (op == "*") return fold(Op::Mul, ints(1));
+  if (op == "abs") return make(t, Op::Abs, ints(1));
+  if (op == "min") return fold(Op::Min, ints(1));
+  if (op == "max") return fold(Op::Max, ints(1));
+  if (op == "bitand") return fold(Op::BitAnd, ints(1));
+  if (op == "bitor") return fold(Op::BitOr, ints(1));
+  if (op == "bitxor") return fold(Op::BitXor, ints(1));
+  if (op == "bitnot") return make(t, Op::BitNot, ints(1));
+  if (op == "shl" || op == "shr") {
+    NodeId a = lower(k[1]);
+    if (!expectKind(k[1], a, VType::Int, fmt::format("the operand of '{}'", op).c_str())) return kNoNode;
+    if (k[2]->kind != TermKind::Int || k[2]->ival < 0 || k[2]->ival > 64) {
+      diags_.error(k[2]->loc, fmt::format("the shift of '{}' must be a constant from 0 to 64, found '{}'", op,
+                                          toString(k[2])),
+                   callChain_);
+      return kNoNode;
+    }
+    return make(t, op == "shl" ? Op::Shl : Op::Shr, {a}, static_cast<int>(k[2]->ival));
+  }
+  if (op == "=" || op == "/=" || op == "!=" || op == "<" || op == "<=" || op == ">" || op == ">=") {
+    const bool ordered = op != "=" && op != "/=" && op != "!=";
+    NodeId a = lower(k[1]), b = lower(k[2]);
+    if (a == kNoNode || b == kNoNode) return kNoNode;
+    // A bool compared with the literal 0 or 1.
+    auto coerce = [&](NodeId& x, const Term* xt, NodeId other) {
+      if (dag_.node(other).type.kind == VType::Bool && xt->kind == TermKind::Int && (xt->ival == 0 || xt->ival == 1))
+        x = dag_.constBool(xt->ival == 1);
+    };
+    coerce(a, k[1], b);
+    coerce(b, k[2], a);
+    VType ka = dag_.node(a).type.kind, kb = dag_.node(b).type.kind;
+    if (ka != kb) {
+      diags_.error(t->loc, fmt::format("'{}' compares {} with {}", op, typeName(a), typeName(b)), callChain_);
+      return kNoNode;
+    }
+    if (ordered && ka != VType::Int) {
+      diags_.error(t->loc, fmt::format("'{}' orders integers only; its operands here are {}", op, typeName(a)),
+                   callChain_);
+      return kNoNode;
+    }
+    if (op == "=") return make(t, Op::Eq, {a, b});
+    if (op == "/=" || op == "!=") return make(t, Op::Ne, {a, b});
+    if (op == "<") return make(t, Op::Lt, {a, b});
+    if (op == "<=") return make(t, Op::Le, {a, b});
+    if (op == ">") return make(t, Op::Lt, {b, a});
+    return make(t, Op::Le, {b, a});
+  }
+  if (op == "and" || op == "or") {
+    auto v = bools(1);
+    for (NodeId n : v)
+      if (n == kNoNode) return kNoNode;
+    return op == "and" ? dag_.mkAnd(std::move(v)) : dag_.mkOr(std::move(v));
+  }
+  if (op == "not") return make(t, Op::Not, bools(1));
+  if (op == "xor") return make(t, Op::Xor, bools(1));
+  if (op == "if") {
+    NodeId c = lowerBool(k[1]);
+    NodeId a = lower(k[2]), b = lower(k[3]);
+    if (c == kNoNode || a == kNoNode || b == kNoNode) return kNoNode;
+    auto coerce = [&](NodeId& x, const Term* xt, NodeId other) {
+      if (dag_.node(other).type.kind == VType::Bool && xt->kind == TermKind::Int && (xt->ival == 0 || xt->ival == 1))
+        x = dag_.constBool(xt->ival == 1);
+    };
+    coerce(a, k[2], b);
+    coerce(b, k[3], a);
+    if (dag_.node(a).type.kind != dag_.node(b).type.kind) {
+      diags_.error(t->loc, fmt::format("the branches of 'if' differ in type: {} and {}", typeName(a), typeName(b)),
+                   callChain_);
+      return kNoNode;
+    }
+    return make(t, Op::Mux, {c, a, b});
+  }
+  return call(t);
+}
+
+NodeId RexLowering::call(const Term* t) {
+  const std::string& name = t->head();
+  auto it = mod_.rexdefs.find(name);
+  if (it == mod_.rexdefs.end()) {
+    diags_.error(t->loc, fmt::format("unknown function '{}'", name), callChain_);
+    return kNoNode;
+  }
+  if (static_cast<int>(callChain_.size()) >= kMaxRexDepth) {
+    diags_.error(t->loc, fmt::format("defrex expansion deeper than {} calls (a function that calls itself without end?)",
+                                     kMaxRexDepth),
+                 {callChain_.end() - 3, callChain_.end()});
+    return kNoNode;
+  }
+  const size_t argc = t->kids.size() - 1;
+  for (const RexDef& d : it->second) {
+    if (d.args.size() != argc) continue;
+    int base = terms_.freshVars(d.nvars);
+    Env env = nullptr;
+    bool ok = true;
+    for (size_t i = 0; i < argc && ok; ++i) {
+      auto e = terms_.unify(terms_.instantiate(d.args[i], base), t->kids[i + 1], env);
+      ok = e.has_value();
+      if (ok) env = *e;
+    }
+    if (!ok) continue;
+    const Term* body = terms_.resolve(terms_.instantiate(d.body, base), env);
+    callChain_.push_back({t->loc, fmt::format("in the expansion of '{}' by the function '{}' defined here",
+                                              toString(t), d.headText)});
+    NodeId n = lower(body);
+    callChain_.pop_back();
+    return n;
+  }
+  std::vector<std::pair<Loc, std::string>> notes = callChain_;
+  for (const RexDef& d : it->second) notes.push_back({d.loc, fmt::format("candidate: {}", d.headText)});
+  diags_.error(t->loc, fmt::format("no definition of '{}' matches the call '{}'", name, toString(t)), notes);
+  return kNoNode;
+}
+
+}  // namespace gapps

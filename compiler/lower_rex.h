@@ -1,0 +1,50 @@
+// Rex lowering: ground Rex terms to nodes of the expression DAG.
+//
+// Resolves defrex calls at compile time (the first head, in source order, that
+// unifies with the call), type-checks every operator (bool and int do not mix,
+// but for the literals 0 and 1 where a bool is expected; strings compare only
+// with = and /=), and builds the exact-width nodes (expr.h). Results are cached
+// per term, by pointer and then by value, so a subexpression is lowered once.
+#pragma once
+
+#include <unordered_map>
+
+#include "expr.h"
+#include "module.h"
+
+namespace gapps {
+
+class RexLowering {
+public:
+  RexLowering(const Module& mod, ExprDag& dag, TermArena& terms, DiagEngine& diags);
+
+  // Lowers a ground term; kNoNode after an error (already reported).
+  NodeId lower(const Term* t);
+  // Lowers where a bool is expected: the literals 0 and 1 are accepted as false/true.
+  NodeId lowerBool(const Term* t);
+  // The earliest source location of each string literal (for the field string tables).
+  const std::unordered_map<std::string, Loc>& stringLocs() const { return stringLocs_; }
+  // The Input node of input i.
+  NodeId inputNode(size_t i) const { return inputNodes_[i]; }
+
+private:
+  NodeId lowerUncached(const Term* t);
+  NodeId call(const Term* t);
+  NodeId make(const Term* at, Op op, std::vector<NodeId> args, int k = 0);
+  std::string typeName(NodeId n) const;
+  bool expectKind(const Term* at, NodeId n, VType kind, const char* what);
+
+  const Module& mod_;
+  ExprDag& dag_;
+  TermArena& terms_;
+  DiagEngine& diags_;
+  std::vector<NodeId> inputNodes_;
+  std::unordered_map<const Term*, NodeId> byPtr_;
+  std::unordered_map<const Term*, NodeId, TermHash, TermEq> byValue_;
+  std::unordered_map<std::string, Loc> stringLocs_;
+  std::vector<std::pair<Loc, std::string>> callChain_;  // defrex expansions in progress
+};
+
+constexpr int kMaxRexDepth = 256;
+
+}  // namespace gapps

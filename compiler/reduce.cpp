@@ -1,0 +1,663 @@
+// Goal reduction: eval(G) from §2.2 of the paper, as LANGUAGE.md fixes it.
+//
+// A raw pair is (env, cond, action): the compile-time bindings it was produced
+// under, a persistent condition tree, and one term (or ⊥) per field. Rex terms
+// stay terms until the end, because a variable may be bound anywhere in a pair's
+// derivation; then every term is resolved with the pair's final bindings and
+// lowered to the expression DAG. Terms that are already ground are lowered early
+// where that decides something (a mergeability test, a constant `if`).
+//
+//   eval (do i x)            = [(true, ⊥..x..⊥)]
+//   eval (or A B ..)         = eval A ++ eval B ++ ..
+//   eval (and A B)           = the union of the bodies of the conjunctive rules that
+//                              match (A, B) or (B, A), if any; else
+//                              [ (c' ∧ c'' ∧ mergeable(a', a''), merge(a', a''))
+//                                | (c', a') <- eval A, (c'', a'') <- eval B under c''s bindings ]
+//   eval (not G)             = eval (negate G): De Morgan, (not (if c A B)) = (if c ¬A ¬B),
+//                              ¬ach P = maint ¬P, ¬maint P = ach ¬P, ¬¬P = P, ¬do = []
+//   eval (if c A B)          = [(c ∧ ci, ai) | ..eval A] ++ [(¬c ∧ ci, ai) | ..eval B]
+//   eval (ach P args)        = eval body(R1) ++ eval body(R2) ++ .. for each rule Ri whose
+//                              head unifies with the goal (renamed apart; Rex parameters
+//                              bound to args)
+//   eval (prio G1 .. Gn)     = Π1 ++ (¬dom Π1 ∧ Π2) ++ .. ++ (¬dom Π1 ∧ .. ∧ ¬dom Πn-1 ∧ Πn)
+//   eval (prio-and G1 .. Gn) = eval (prio (and G1 .. Gn) (and G1 .. Gn-1) .. G1)
+//
+// A prio guard is marked droppable; it is dropped at the end unless the pair
+// went through a cross product (its condition tree has a product node above the
+// guard), because only there can an earlier pair of Π1 fail to stand first.
+//
+// Cost: linear in the pairs produced times the depth of their derivations. Ground
+// ach/maint goals are memoized; conditions are shared trees, so a cross product
+// costs O(1) per pair plus one term per field.
+#include "reduce.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <deque>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "lower_rex.h"
+
+namespace gapps {
+
+namespace {
+
+struct CondNode {
+  enum Kind { True, Leaf, And, Guard } kind = True;
+  bool ground = true;
+  bool product = false;       // And: made by a cross product
+  const Term* term = nullptr;  // Leaf
+  const CondNode* a = nullptr;
+  const CondNode* b = nullptr;
+  std::vector<const CondNode*> dom;  // Guard: ¬(dom[0] ∨ dom[1] ∨ ..)
+};
+
+struct OriginRec {
+  const Term* goal;  // nullptr: the top goal
+  Loc ruleLoc;
+  Loc formLoc;
+};
+
+struct RawPair {
+  Env env;
+  const CondNode* cond;
+  std::vector<const Term*> act;
+  const OriginRec* origin;
+};
+using Pairs = std::vector<RawPair>;
+
+struct LimitError {};
+
+class Reducer {
+public:
+  Reducer(std::shared_ptr<const Module> mod, TermArena& terms, DiagEngine& diags, const ReduceOptions& opts)
+      : mod_(*mod), terms_(terms), diags_(diags), opts_(opts), prog_(std::make_unique<Program>()),
+        lower_(mod_, prog_->dag, terms_, diags_) {
+    prog_->module = std::move(mod);
+    trueNode_ = node(CondNode{});
+    notSym_ = terms_.sym("not", Loc{});
+    eqSym_ = terms_.sym("=", Loc{});
+  }
+
+  std::unique_ptr<Program> run() {
+    if (!mod_.topGoal) return std::move(prog_);
+    try {
+      ctx_ = {nullptr, Loc{}};
+      const Term* top = terms_.instantiate(mod_.topGoal, terms_.freshVars(mod_.topVars));
+      Pairs ps = eval(top, nullptr);
+      finish(ps);
+    } catch (const LimitError&) {
+    }
+    return std::move(prog_);
+  }
+
+private:
+  // ---- building blocks -----------------------------------------------------
+
+  const CondNode* node(CondNode n) {
+    nodes_.push_back(std::move(n));
+    return &nodes_.back();
+  }
+  const CondNode* leaf(const Term* t) {
+    CondNode n;
+    n.kind = CondNode::Leaf;
+    n.term = t;
+    n.ground = t->ground;
+    return node(std::move(n));
+  }
+  const CondNode* conj(const CondNode* a, const CondNode* b, bool product) {
+    if (a->kind == CondNode::True && !product) return b;
+    if (b->kind == CondNode::True && !product) return a;
+    CondNode n;
+    n.kind = CondNode::And;
+    n.a = a;
+    n.b = b;
+    n.product = product;
+    n.ground = a->ground && b->ground;
+    return node(std::move(n));
+  }
+  const CondNode* guard(std::vector<const CondNode*> dom) {
+    CondNode n;
+    n.kind = CondNode::Guard;
+    n.ground = true;
+    for (const CondNode* d : dom) n.ground = n.ground && d->ground;
+    n.dom = std::move(dom);
+    return node(std::move(n));
+  }
+  // The condition tree with every leaf resolved under env; ground parts shared.
+  const CondNode* subst(const CondNode* c, Env env) {
+    if (c->ground || !env) return c;
+    switch (c->kind) {
+      case CondNode::True: return c;
+      case CondNode::Leaf: return leaf(terms_.resolve(c->term, env));
+      case CondNode::And: {
+        const CondNode* a = subst(c->a, env);
+        const CondNode* b = subst(c->b, env);
+        if (a == c->a && b == c->b) return c;
+        CondNode n;
+    n.kind = CondNode::And;
+        n.a = a;
+        n.b = b;
+        n.product = c->product;
+        n.ground = a->ground && b->ground;
+        return node(std::move(n));
+      }
+      case CondNode::Guard: {
+        std::vector<const CondNode*> d;
+        for (const CondNode* x : c->dom) d.push_back(subst(x, env));
+        return guard(std::move(d));
+      }
+    }
+    return c;
+  }
+  const OriginRec* origin(Loc formLoc) {
+    origins_.push_back({ctx_.goal, ctx_.ruleLoc, formLoc});
+    return &origins_.back();
+  }
+  std::vector<std::pair<Loc, std::string>> chainNotes() const {
+    std::vector<std::pair<Loc, std::string>> notes;
+    size_t n = chain_.size();
+    for (size_t k = 0; k < n; ++k) {
+      size_t i = n - 1 - k;  // innermost first
+      if (n > 16 && k == 8) {
+        notes.push_back({Loc{}, fmt::format("... {} more goals ...", n - 16)});
+        k = n - 8 - 1;
+        continue;
+      }
+      notes.push_back({chain_[i].loc, fmt::format("while reducing '{}'", chain_[i].text)});
+    }
+    return notes;
+  }
+  void checkSize(size_t n, const Term* g) {
+    if (n <= opts_.maxPairs) return;
+    diags_.error(g->loc,
+                 fmt::format("the program of '{}' grows past {} pairs (--max-pairs)", shortText(g), opts_.maxPairs),
+                 chainNotes());
+    throw LimitError{};
+  }
+  static std::string shortText(const Term* g) {
+    std::string s = toString(g);
+    if (s.size() > 120) s = s.substr(0, 117) + "...";
+    return s;
+  }
+  const Term* mk(std::vector<const Term*> kids, Loc loc) { return terms_.list(std::move(kids), loc); }
+
+  // ---- evaluation ----------------------------------------------------------
+
+  Pairs eval(const Term* g, Env env) {
+    const std::string& h = g->head();
+    if (h == "do") return evalDo(g, env);
+    if (h == "and") return evalAnd(g, env);
+    if (h == "or") {
+      Pairs out;
+      for (size_t i = 1; i < g->size(); ++i) {
+        Pairs p = eval(g->kids[i], env);
+        checkSize(out.size() + p.size(), g);
+        out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
+      }
+      return out;
+    }
+    if (h == "not") {
+      const Term* n = negate(g->kids[1], g->loc);
+      return n ? eval(n, env) : Pairs{};
+    }
+    if (h == "if") return evalIf(g, env);
+    if (h == "ach" || h == "maint") return evalGoal(g, env);
+    if (h == "prio") return evalPrio(g, std::vector<const Term*>(g->kids.begin() + 1, g->kids.end()), env);
+    if (h == "prio-and") {
+      // (prio (and G1 .. Gn) (and G1 .. Gn-1) .. G1), each and folded left
+      std::vector<const Term*> alts;
+      for (size_t n = g->size() - 1; n >= 1; --n) {
+        const Term* acc = g->kids[1];
+        for (size_t i = 2; i <= n; ++i) acc = mk({terms_.sym("and", g->loc), acc, g->kids[i]}, g->loc);
+        alts.push_back(acc);
+      }
+      return evalPrio(g, alts, env);
+    }
+    if (h == "%empty") return {};
+    diags_.error(g->loc, fmt::format("internal: unknown goal form '{}'", h));
+    return {};
+  }
+
+  Pairs evalDo(const Term* g, Env env) {
+    std::vector<const Term*> act(mod_.fields.size(), nullptr);
+    act[static_cast<size_t>(g->kids[1]->ival)] = g->kids[2];
+    return {RawPair{env, trueNode_, std::move(act), origin(g->loc)}};
+  }
+
+  // The goal (not g), pushed one level inward; nullptr for the empty program.
+  const Term* negate(const Term* g, Loc at) {
+    const std::string& h = g->head();
+    const Term* notS = terms_.sym("not", g->loc);
+    auto neg = [&](const Term* x) { return mk({notS, x}, x->loc); };
+    if (h == "do" || h == "%empty") return nullptr;
+    if (h == "not") return g->kids[1];
+    if (h == "and") return mk({terms_.sym("or", g->loc), neg(g->kids[1]), neg(g->kids[2])}, g->loc);
+    if (h == "or") {
+      const Term* acc = neg(g->kids[1]);
+      for (size_t i = 2; i < g->size(); ++i) acc = mk({terms_.sym("and", g->loc), acc, neg(g->kids[i])}, g->loc);
+      return acc;
+    }
+    if (h == "if") {
+      std::vector<const Term*> k = {g->kids[0], g->kids[1], neg(g->kids[2])};
+      if (g->size() == 4) k.push_back(neg(g->kids[3]));
+      return mk(std::move(k), g->loc);
+    }
+    if (h == "ach" || h == "maint") {
+      const Term* p = g->kids[1];
+      const Term* np = (p->head() == "not" && p->size() == 2) ? p->kids[1] : mk({notS, p}, p->loc);
+      return mk({terms_.sym(h == "ach" ? "maint" : "ach", g->kids[0]->loc), np, g->kids[2]}, g->loc);
+    }
+    diags_.error(at, fmt::format("'not' cannot be applied to '{}': negate its goals instead", h),
+                 {{g->loc, "the goal negated"}});
+    return nullptr;
+  }
+
+  Pairs evalIf(const Term* g, Env env) {
+    const Term* c = g->kids[1];
+    int decided = -1;  // a ground condition that is constant decides the branch now
+    if (c->ground) {
+      NodeId n = lower_.lowerBool(c);
+      if (n != kNoNode && prog_->dag.isConst(n)) decided = prog_->dag.isTrue(n) ? 1 : 0;
+    }
+    Pairs out;
+    if (decided != 0) {
+      Pairs a = eval(g->kids[2], env);
+      const CondNode* l = decided == 1 ? trueNode_ : leaf(c);
+      for (RawPair& p : a) p.cond = conj(l, p.cond, false);
+      out = std::move(a);
+    }
+    if (g->size() == 4 && decided != 1) {
+      Pairs b = eval(g->kids[3], env);
+      const CondNode* l = decided == 0 ? trueNode_ : leaf(mk({notSym_, c}, c->loc));
+      for (RawPair& p : b) p.cond = conj(l, p.cond, false);
+      checkSize(out.size() + b.size(), g);
+      out.insert(out.end(), std::make_move_iterator(b.begin()), std::make_move_iterator(b.end()));
+    }
+    return out;
+  }
+
+  Pairs evalPrio(const Term* g, const std::vector<const Term*>& alts, Env env) {
+    Pairs out;
+    const CondNode* guards = trueNode_;
+    for (size_t i = 0; i < alts.size(); ++i) {
+      Pairs p = eval(alts[i], env);
+      std::vector<const CondNode*> dom;
+      if (i + 1 < alts.size())
+        for (const RawPair& q : p) dom.push_back(subst(q.cond, q.env));
+      for (RawPair& q : p) q.cond = conj(guards, q.cond, false);
+      checkSize(out.size() + p.size(), g);
+      out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
+      if (!dom.empty()) guards = conj(guards, guard(std::move(dom)), false);
+    }
+    return out;
+  }
+
+  Pairs evalAnd(const Term* g, Env env) {
+    const Term* A = g->kids[1];
+    const Term* B = g->kids[2];
+    auto isGoal = [](const Term* t) { return t->head() == "ach" || t->head() == "maint"; };
+    if (!mod_.conjRules.empty() && isGoal(A) && isGoal(B)) {
+      Pairs out;
+      bool any = false;
+      for (const GoalRule& r : mod_.conjRules) {
+        for (int order = 0; order < 2; ++order) {
+          const Term* x = order == 0 ? A : B;
+          const Term* y = order == 0 ? B : A;
+          int base = terms_.freshVars(r.nvars);
+          Env e = env;
+          if (!matchHead(r.heads[0], x, base, e) || !matchHead(r.heads[1], y, base, e)) continue;
+          any = true;
+          Pairs p = applyRule(r, g, base, e, env);
+          checkSize(out.size() + p.size(), g);
+          out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
+          break;  // each rule at most once
+        }
+      }
+      if (any) return out;
+    }
+    Pairs pa = eval(A, env);
+    Pairs out;
+    std::unordered_map<Env, Pairs> byEnv;  // eval B once per distinct binding environment
+    const OriginRec* orig = origin(g->loc);
+    for (const RawPair& p : pa) {
+      auto it = byEnv.find(p.env);
+      if (it == byEnv.end()) it = byEnv.emplace(p.env, eval(B, p.env)).first;
+      for (const RawPair& q : it->second) {
+        RawPair r;
+        if (!combine(p, q, orig, r)) continue;
+        checkSize(out.size() + 1, g);
+        out.push_back(std::move(r));
+      }
+    }
+    return out;
+  }
+
+  // One pair of a cross product; false if it is unmergeable at compile time.
+  bool combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r) {
+    r.env = q.env;
+    r.origin = orig;
+    r.cond = conj(p.cond, q.cond, true);
+    r.act.assign(mod_.fields.size(), nullptr);
+    for (size_t i = 0; i < r.act.size(); ++i) {
+      const Term* a = p.act[i];
+      const Term* b = q.act[i];
+      if (!a || !b) {
+        r.act[i] = a ? a : b;
+        continue;
+      }
+      const MergeDef& mg = mod_.mergeability[i];
+      const MergeDef& mf = mod_.merge[i];
+      const Term* test = nullptr;
+      if (mg.body) {
+        test = mergeBody(mg, a, b);
+      } else {
+        const Term* ra = terms_.resolve(a, r.env);
+        const Term* rb = terms_.resolve(b, r.env);
+        if (ra->ground && rb->ground) {
+          NodeId na = lower_.lower(ra), nb = lower_.lower(rb);
+          if (na != kNoNode && nb != kNoNode && na == nb) {
+            test = nullptr;  // identical: mergeable, no run-time test
+          } else if (na != kNoNode && nb != kNoNode && prog_->dag.isConst(na) && prog_->dag.isConst(nb)) {
+            return false;  // distinct constants: never mergeable
+          } else {
+            test = mk({eqSym_, ra, rb}, orig->formLoc);
+          }
+        } else {
+          test = mk({eqSym_, a, b}, orig->formLoc);
+        }
+      }
+      if (test) {
+        if (test->ground) {
+          NodeId n = lower_.lowerBool(test);
+          if (n != kNoNode && prog_->dag.isFalse(n)) return false;
+          if (n == kNoNode || !prog_->dag.isTrue(n)) r.cond = conj(r.cond, leaf(test), false);
+        } else {
+          r.cond = conj(r.cond, leaf(test), false);
+        }
+      }
+      r.act[i] = mf.body ? mergeBody(mf, a, b) : a;
+    }
+    return true;
+  }
+
+  const Term* mergeBody(const MergeDef& d, const Term* a, const Term* b) {
+    int base = terms_.freshVars(d.nvars);
+    Env e = terms_.bind(terms_.bind(nullptr, base, a), base + 1, b);
+    return terms_.resolve(terms_.instantiate(d.body, base), e);
+  }
+
+  // Unifies a rule head (template, renamed to `base`) with the goal (ach PAT [ARGS])
+  // and binds the head's Rex parameters to the goal's argument expressions.
+  bool matchHead(const GoalHead& h, const Term* goal, int base, Env& env) {
+    if ((goal->head() == "maint") != h.maint) return false;
+    const Term* args = goal->kids[2];
+    if (args->size() != h.params.size()) return false;
+    auto e = terms_.unify(terms_.instantiate(h.pattern, base), goal->kids[1], env);
+    if (!e) return false;
+    env = *e;
+    for (size_t k = 0; k < h.params.size(); ++k) env = terms_.bind(env, base + h.params[k], args->kids[k]);
+    return true;
+  }
+
+  // Evaluates a matched rule's body. Bindings of the rule's own variables are
+  // substituted into the body; only bindings of the caller's variables are kept
+  // in the environment handed on (so binding chains stay short).
+  Pairs applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env callerEnv) {
+    const Term* body = terms_.resolve(terms_.instantiate(r.body, base), e);
+    Env out = callerEnv;
+    std::vector<std::pair<int, const Term*>> kept;
+    for (Env b = e; b != callerEnv && b; b = b->parent)
+      if (b->var < base) kept.push_back({b->var, b->val});
+    for (auto it = kept.rbegin(); it != kept.rend(); ++it) out = terms_.bind(out, it->first, terms_.resolve(it->second, e));
+    Ctx saved = ctx_;
+    ctx_ = {terms_.resolve(goal, e), r.loc};
+    if (static_cast<int>(chain_.size()) >= opts_.maxDepth) {
+      diags_.error(goal->loc,
+                   fmt::format("reduction deeper than {} nested rule applications (--max-depth): '{}'", opts_.maxDepth,
+                               shortText(terms_.resolve(goal, e))),
+                   chainNotes());
+      throw LimitError{};
+    }
+    chain_.push_back({shortText(ctx_.goal), goal->loc});
+    Pairs p = eval(body, out);
+    chain_.pop_back();
+    ctx_ = saved;
+    return p;
+  }
+
+  Pairs evalGoal(const Term* g, Env env) {
+    const Term* rg = terms_.resolve(g, env);
+    if (rg->ground) {
+      auto it = memo_.find(rg);
+      if (it != memo_.end()) {
+        Pairs out = it->second;
+        for (RawPair& p : out) p.env = env;
+        return out;
+      }
+    }
+    std::string key = variantKey(rg, nullptr);
+    if (onChain_.count(key)) {
+      diags_.error(g->loc, fmt::format("the goal '{}' recurs in its own reduction", shortText(rg)), chainNotes());
+      return {};
+    }
+    onChain_.insert(key);
+    Pairs out;
+    bool matched = false;
+    for (const GoalRule& r : mod_.rules) {
+      int base = terms_.freshVars(r.nvars);
+      Env e = env;
+      if (!matchHead(r.heads[0], g, base, e)) continue;
+      matched = true;
+      Pairs p = applyRule(r, g, base, e, env);
+      checkSize(out.size() + p.size(), g);
+      out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
+    }
+    onChain_.erase(key);
+    if (!matched) diags_.warning(g->loc, fmt::format("no rule matches the goal '{}'", shortText(rg)), chainNotes());
+    if (out.empty()) prog_->emptyGoals.push_back({toString(rg), g->loc, !matched});
+    if (rg->ground) {
+      // Nothing outside can bind a variable made inside a ground goal's
+      // reduction, so its pairs are closed over their own bindings and memoized.
+      for (RawPair& p : out) {
+        p.cond = subst(p.cond, p.env);
+        for (const Term*& t : p.act)
+          if (t) t = terms_.resolve(t, p.env);
+        if (p.origin->goal && !p.origin->goal->ground) {
+          origins_.push_back({terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
+          p.origin = &origins_.back();
+        }
+        p.env = nullptr;
+      }
+      memo_.emplace(rg, out);
+      for (RawPair& p : out) p.env = env;
+    }
+    return out;
+  }
+
+  // ---- the end: resolve, lower, drop false pairs ---------------------------
+
+  NodeId lowerCond(const CondNode* c, Env env, bool real) {
+    if (c->ground) {
+      auto& cache = real ? realCache_ : dropCache_;
+      auto it = cache.find(c);
+      if (it != cache.end()) return it->second;
+      NodeId n = lowerCondUncached(c, env, real);
+      cache.emplace(c, n);
+      return n;
+    }
+    return lowerCondUncached(c, env, real);
+  }
+  NodeId lowerCondUncached(const CondNode* c, Env env, bool real) {
+    ExprDag& dag = prog_->dag;
+    switch (c->kind) {
+      case CondNode::True: return dag.trueNode();
+      case CondNode::Leaf: return lowerTerm(c->term, env, true);
+      case CondNode::And: {
+        bool r = real || c->product;
+        NodeId a = lowerCond(c->a, env, r);
+        if (a == kNoNode) return kNoNode;
+        if (dag.isFalse(a)) return a;
+        NodeId b = lowerCond(c->b, env, r);
+        if (b == kNoNode) return kNoNode;
+        return dag.mkAnd({a, b});
+      }
+      case CondNode::Guard: {
+        if (!real) return dag.trueNode();
+        std::vector<NodeId> d;
+        for (const CondNode* x : c->dom) {
+          NodeId n = lowerCond(x, env, true);
+          if (n == kNoNode) return kNoNode;
+          d.push_back(n);
+        }
+        return dag.mkNot(dag.mkOr(std::move(d)));
+      }
+    }
+    return kNoNode;
+  }
+
+  NodeId lowerTerm(const Term* t, Env env, bool isBool) {
+    const Term* r = terms_.resolve(t, env);
+    if (!r->ground) {
+      const Term* v = firstVar(r, nullptr);
+      diags_.error(v ? v->loc : t->loc,
+                   fmt::format("compile-time variable '{}' is never bound in the derivation of this pair",
+                               v && v->name ? *v->name : "?"),
+                   {{t->loc, fmt::format("in '{}'", shortText(r))}});
+      return kNoNode;
+    }
+    return isBool ? lower_.lowerBool(r) : lower_.lower(r);
+  }
+
+  NodeId lowerAction(const Term* t, Env env, size_t field) {
+    const FieldDecl& f = mod_.fields[field];
+    const Term* r = terms_.resolve(t, env);
+    NodeId n = lowerTerm(t, env, f.type.kind == VType::Bool);
+    if (n == kNoNode) return n;
+    const ValueType& vt = prog_->dag.node(n).type;
+    if (vt.kind != f.type.kind) {
+      const char* want = f.type.kind == VType::Bool ? "bool" : f.type.kind == VType::Str ? "a string" : "an integer";
+      diags_.error(r->loc, fmt::format("field '{}' of type {} takes {}, but '{}' is {}", f.name, f.type.str(), want,
+                                       shortText(r),
+                                       vt.kind == VType::Bool ? "bool" : vt.kind == VType::Str ? "a string" : "an integer"));
+      return kNoNode;
+    }
+    if (vt.kind == VType::Int) {
+      ValueType ft = f.type.valueType();
+      if (vt.lo < ft.lo || vt.hi > ft.hi)
+        diags_.warning(r->loc, fmt::format("the value '{}' in [{}, {}] does not fit field '{}' of type {}: it is "
+                                           "stored modulo 2^{}",
+                                           shortText(r), toString(vt.lo), toString(vt.hi), f.name, f.type.str(),
+                                           f.type.width));
+    }
+    return n;
+  }
+
+  void finish(const Pairs& ps) {
+    ExprDag& dag = prog_->dag;
+    for (const RawPair& p : ps) {
+      NodeId c = lowerCond(p.cond, p.env, false);
+      Pair out;
+      out.cond = c;
+      bool ok = c != kNoNode;
+      for (size_t i = 0; i < p.act.size(); ++i) {
+        NodeId a = p.act[i] ? lowerAction(p.act[i], p.env, i) : kNoNode;
+        ok = ok && (!p.act[i] || a != kNoNode);
+        out.action.push_back(a);
+      }
+      if (!ok || dag.isFalse(c)) continue;
+      const OriginRec* o = p.origin;
+      out.origin = {o->goal ? toString(terms_.resolve(o->goal, p.env)) : "top-goal", o->ruleLoc, o->formLoc};
+      prog_->pairs.push_back(std::move(out));
+    }
+    buildStringTables();
+  }
+
+  // Each string field's table: its default first, then the strings its actions
+  // can take, in order of their first appearance in the source.
+  void buildStringTables() {
+    const ExprDag& dag = prog_->dag;
+    prog_->stringTables.assign(mod_.fields.size(), {});
+    for (size_t f = 0; f < mod_.fields.size(); ++f) {
+      if (mod_.fields[f].type.kind != VType::Str) continue;
+      std::unordered_set<NodeId> seen;
+      std::vector<std::string> found;
+      std::vector<NodeId> stack;
+      for (const Pair& p : prog_->pairs)
+        if (p.action[f] != kNoNode) stack.push_back(p.action[f]);
+      while (!stack.empty()) {
+        NodeId n = stack.back();
+        stack.pop_back();
+        if (!seen.insert(n).second) continue;
+        const Node& nd = dag.node(n);
+        if (nd.op == Op::Const && nd.type.kind == VType::Str)
+          found.push_back(dag.stringOf(nd.value));
+        else if (nd.op == Op::Mux) {
+          stack.push_back(nd.args[1]);
+          stack.push_back(nd.args[2]);
+        }
+      }
+      const auto& locs = lower_.stringLocs();
+      std::sort(found.begin(), found.end(), [&](const std::string& a, const std::string& b) {
+        auto ia = locs.find(a), ib = locs.find(b);
+        Loc la = ia == locs.end() ? Loc{} : ia->second, lb = ib == locs.end() ? Loc{} : ib->second;
+        if (la == lb) return a < b;
+        return la < lb;
+      });
+      std::vector<std::string>& table = prog_->stringTables[f];
+      table.push_back(mod_.fields[f].dfltString);
+      for (const std::string& s : found)
+        if (std::find(table.begin(), table.end(), s) == table.end()) table.push_back(s);
+    }
+  }
+
+  struct Ctx {
+    const Term* goal;
+    Loc ruleLoc;
+  };
+  struct ChainEntry {
+    std::string text;
+    Loc loc;
+  };
+
+  const Module& mod_;
+  TermArena& terms_;
+  DiagEngine& diags_;
+  ReduceOptions opts_;
+  std::unique_ptr<Program> prog_;
+  RexLowering lower_;
+  std::deque<CondNode> nodes_;
+  std::deque<OriginRec> origins_;
+  const CondNode* trueNode_;
+  const Term* notSym_;
+  const Term* eqSym_;
+  Ctx ctx_{nullptr, Loc{}};
+  std::vector<ChainEntry> chain_;
+  std::unordered_set<std::string> onChain_;
+  std::unordered_map<const Term*, Pairs, TermHash, TermEq> memo_;
+  std::unordered_map<const CondNode*, NodeId> realCache_, dropCache_;
+};
+
+}  // namespace
+
+std::unique_ptr<Program> reduce(std::shared_ptr<const Module> mod, TermArena& terms, DiagEngine& diags,
+                                const ReduceOptions& opts) {
+  return Reducer(std::move(mod), terms, diags, opts).run();
+}
+
+std::vector<std::string> Program::inputNames() const {
+  std::vector<std::string> v;
+  for (const auto& i : module->inputs) v.push_back(i.name);
+  return v;
+}
+
+int Program::stringIndex(size_t field, const std::string& s) const {
+  const auto& t = stringTables[field];
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] == s) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace gapps

@@ -1,0 +1,62 @@
+// S-expressions: what the reader produces and the front end consumes.
+//
+// A node is a list (opened by `(` or `[`, closed by the same kind), a symbol, an
+// integer or a string, with the location of its first character. `!x` (the paper's
+// mark of a Rex literal) is read as x with `bang` set. Nodes are owned by an
+// SExprArena and never freed before it.
+#pragma once
+
+#include <deque>
+#include <string>
+#include <vector>
+
+#include "int128.h"
+#include "source.h"
+
+namespace gapps {
+
+enum class SExprKind { List, Symbol, Int, String };
+
+struct SExpr {
+  SExprKind kind;
+  Loc loc;
+  bool square = false;  // list opened with '['
+  bool bang = false;    // written with a leading '!'
+  i128 ival = 0;
+  std::string text;     // symbol name or string contents (escapes resolved)
+  std::vector<const SExpr*> kids;
+
+  bool isList() const { return kind == SExprKind::List; }
+  bool isSym() const { return kind == SExprKind::Symbol; }
+  bool isSym(const char* s) const { return kind == SExprKind::Symbol && text == s; }
+  // The head symbol of a list, or "" if none.
+  const std::string& head() const;
+  size_t size() const { return kids.size(); }
+  const SExpr* operator[](size_t i) const { return kids[i]; }
+};
+
+// Prints an s-expression back as text (for messages and goal chains).
+std::string toString(const SExpr* e);
+
+class SExprArena {
+public:
+  SExpr* make(SExprKind k, Loc loc) {
+    nodes_.emplace_back();
+    SExpr* e = &nodes_.back();
+    e->kind = k;
+    e->loc = loc;
+    return e;
+  }
+
+private:
+  std::deque<SExpr> nodes_;
+};
+
+// Reads every top-level form of a file's text. Errors go to `diags`; the reader
+// recovers at the next top-level form. Iterative: nesting depth is limited to
+// kMaxNesting with a located error, never by the C++ stack.
+constexpr int kMaxNesting = 1000;
+std::vector<const SExpr*> readForms(int fileIndex, const SourceManager& sm, SExprArena& arena,
+                                    DiagEngine& diags);
+
+}  // namespace gapps

@@ -1,0 +1,104 @@
+// Compile-time terms: patterns, goals and (not yet resolved) Rex expressions.
+//
+// A Term is an s-expression with logic variables (`?x`), built by the front end
+// from the source and by the reducer through substitution. Terms are immutable
+// and arena-owned; each caches whether it is ground (no variables) and a
+// structural hash, so ground terms are never walked by substitution and goals can
+// be memoized by value. Bindings form a persistent chain (Env): extending one is
+// O(1) and leaves every earlier environment intact, which is what Prolog-style
+// backtracking over several alternatives at once needs.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "int128.h"
+#include "source.h"
+
+namespace gapps {
+
+enum class TermKind { Sym, Int, Str, Var, List };
+
+struct Term {
+  TermKind kind = TermKind::Sym;
+  bool square = false;  // list written with [ ]
+  bool ground = true;
+  Loc loc;
+  i128 ival = 0;
+  const std::string* name = nullptr;  // Sym, Str, and Var (for messages): interned
+  int var = -1;                       // Var: global id (template-local in rule templates)
+  std::vector<const Term*> kids;
+  uint64_t hash = 0;
+
+  bool isSym() const { return kind == TermKind::Sym; }
+  bool isSym(const std::string& s) const { return kind == TermKind::Sym && *name == s; }
+  bool isList() const { return kind == TermKind::List; }
+  // The head symbol name of a list, or "" if none.
+  const std::string& head() const;
+  size_t size() const { return kids.size(); }
+  const Term* operator[](size_t i) const { return kids[i]; }
+};
+
+// One binding in a persistent chain.
+struct Binding {
+  int var;
+  const Term* val;
+  const Binding* parent;
+};
+using Env = const Binding*;  // nullptr: no bindings
+
+class TermArena {
+public:
+  const std::string* intern(const std::string& s);
+  const Term* sym(const std::string& s, Loc loc);
+  const Term* integer(i128 v, Loc loc);
+  const Term* str(const std::string& s, Loc loc);
+  const Term* var(int id, const std::string* name, Loc loc);
+  const Term* list(std::vector<const Term*> kids, Loc loc, bool square = false);
+
+  Env bind(Env env, int var, const Term* val);
+  int freshVars(int n) {
+    int b = nextVar_;
+    nextVar_ += n;
+    return b;
+  }
+
+  // Follows variable bindings at the top of `t`.
+  static const Term* walk(const Term* t, Env env);
+  // Substitutes every bound variable, recursively. Ground subterms are shared.
+  const Term* resolve(const Term* t, Env env);
+  // Renames template-local variables v to base+v (rule instantiation).
+  const Term* instantiate(const Term* t, int base);
+  // Most general unifier extending env, with occurs check; nullopt if none.
+  std::optional<Env> unify(const Term* a, const Term* b, Env env);
+
+  size_t termCount() const { return terms_.size(); }
+
+private:
+  const Term* finish(Term&& t);
+  bool occurs(int var, const Term* t, Env env);
+  std::deque<Term> terms_;
+  std::deque<Binding> bindings_;
+  std::unordered_set<std::string> names_;
+  int nextVar_ = 0;
+};
+
+bool termEqual(const Term* a, const Term* b);
+struct TermHash {
+  size_t operator()(const Term* t) const { return t->hash; }
+};
+struct TermEq {
+  bool operator()(const Term* a, const Term* b) const { return termEqual(a, b); }
+};
+
+std::string toString(const Term* t);
+// A key equal for two terms iff they are the same up to renaming of variables.
+std::string variantKey(const Term* t, Env env);
+// The first variable in t (after env), or nullptr.
+const Term* firstVar(const Term* t, Env env);
+
+}  // namespace gapps
