@@ -6,6 +6,7 @@
 //   int node, lo == hi    -> lo                the range decides the value
 //   (= x x) (<= x x)      -> true; (/= x x) (< x x) -> false
 //   (< a b), hi(a)<lo(b)  -> true, and the like for every comparison by ranges
+//   (+ x 0) -> x; (- x 0) -> x; (- x x) -> 0; (* x 1) -> x
 //   (not (not x)) -> x;  (not (< a b)) -> (<= b a);  (not (= a b)) -> (/= a b) ...
 //   (and ... false ...) -> false; true operands dropped; duplicates dropped;
 //   x and (not x) together -> false; nested ands flattened (up to kFlatten operands);
@@ -220,10 +221,20 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
   }
   ValueType rt;
   switch (op) {
-    case Op::Add: rt = ValueType::range(t[0].lo + t[1].lo, t[0].hi + t[1].hi); break;
-    case Op::Sub: rt = ValueType::range(t[0].lo - t[1].hi, t[0].hi - t[1].lo); break;
+    case Op::Add:
+      if (isConst(args[1]) && nodes_[args[1]].value == 0) return args[0];
+      if (isConst(args[0]) && nodes_[args[0]].value == 0) return args[1];
+      rt = ValueType::range(t[0].lo + t[1].lo, t[0].hi + t[1].hi);
+      break;
+    case Op::Sub:
+      if (isConst(args[1]) && nodes_[args[1]].value == 0) return args[0];
+      if (args[0] == args[1]) return constInt(0);
+      rt = ValueType::range(t[0].lo - t[1].hi, t[0].hi - t[1].lo);
+      break;
     case Op::Neg: rt = ValueType::range(-t[0].hi, -t[0].lo); break;
     case Op::Mul: {
+      if (isConst(args[1]) && nodes_[args[1]].value == 1) return args[0];
+      if (isConst(args[0]) && nodes_[args[0]].value == 1) return args[1];
       i128 p[4];
       if (!mulChecked(t[0].lo, t[1].lo, &p[0]) || !mulChecked(t[0].lo, t[1].hi, &p[1]) ||
           !mulChecked(t[0].hi, t[1].lo, &p[2]) || !mulChecked(t[0].hi, t[1].hi, &p[3])) {

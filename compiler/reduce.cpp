@@ -177,8 +177,21 @@ private:
                  chainNotes());
     throw LimitError{};
   }
+  // A goal as the user wrote it: (ach P) for an ach with no Rex arguments.
+  static std::string goalText(const Term* g) {
+    if (g->kind != TermKind::List) return toString(g);
+    const std::string& h = g->head();
+    if ((h == "ach" || h == "maint") && g->size() == 3 && g->kids[2]->size() == 0)
+      return "(" + h + " " + toString(g->kids[1]) + ")";
+    if (h == "and" || h == "or" || h == "not" || h == "prio" || h == "prio-and") {
+      std::string s = "(" + h;
+      for (size_t i = 1; i < g->size(); ++i) s += " " + goalText(g->kids[i]);
+      return s + ")";
+    }
+    return toString(g);
+  }
   static std::string shortText(const Term* g) {
-    std::string s = toString(g);
+    std::string s = goalText(g);
     if (s.size() > 120) s = s.substr(0, 117) + "...";
     return s;
   }
@@ -457,7 +470,7 @@ private:
     }
     onChain_.erase(key);
     if (!matched) diags_.warning(g->loc, fmt::format("no rule matches the goal '{}'", shortText(rg)), chainNotes());
-    if (out.empty()) prog_->emptyGoals.push_back({toString(rg), g->loc, !matched});
+    if (out.empty()) prog_->emptyGoals.push_back({goalText(rg), g->loc, !matched});
     if (rg->ground) {
       // Nothing outside can bind a variable made inside a ground goal's
       // reduction, so its pairs are closed over their own bindings and memoized.
@@ -569,7 +582,7 @@ private:
       }
       if (!ok || dag.isFalse(c)) continue;
       const OriginRec* o = p.origin;
-      out.origin = {o->goal ? toString(terms_.resolve(o->goal, p.env)) : "top-goal", o->ruleLoc, o->formLoc};
+      out.origin = {o->goal ? goalText(terms_.resolve(o->goal, p.env)) : "top-goal", o->ruleLoc, o->formLoc};
       prog_->pairs.push_back(std::move(out));
     }
     buildStringTables();
