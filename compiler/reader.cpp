@@ -52,7 +52,7 @@ std::string toString(const SExpr* e) {
 }
 
 static bool isSymbolChar(unsigned char c) {
-  return std::isalnum(c) || std::strchr("-*?!+<>=/_.", c) != nullptr;
+  return std::isalnum(c) || std::strchr("-*?!+<>=/_.:", c) != nullptr;  // ":" for keywords such as :default
 }
 
 namespace {

@@ -547,7 +547,10 @@ private:
   NodeId lowerAction(const Term* t, Env env, size_t field) {
     const FieldDecl& f = mod_.fields[field];
     const Term* r = terms_.resolve(t, env);
-    NodeId n = lowerTerm(t, env, f.type.kind == VType::Bool);
+    // A bool field takes the literals 0 and 1 too; any other value must have the
+    // field's type, which is checked here for a message that names the field.
+    const bool literal01 = r->kind == TermKind::Int && (r->ival == 0 || r->ival == 1);
+    NodeId n = lowerTerm(t, env, f.type.kind == VType::Bool && literal01);
     if (n == kNoNode) return n;
     const ValueType& vt = prog_->dag.node(n).type;
     if (vt.kind != f.type.kind) {
