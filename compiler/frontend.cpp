@@ -95,7 +95,7 @@ public:
     expand(mainFile, forms, stack);
     pass1(forms);
     pass2(forms);
-    if (!mod_.topGoal) diags_.error(Loc{mainFile, 1, 1, 0}, "the program has no 'top-goal'");
+    if (!sawTopGoal_) diags_.error(Loc{mainFile, 1, 1, 0}, "the program has no 'top-goal'");
     return std::move(mod_);
   }
 
@@ -272,7 +272,7 @@ private:
           diags_.error(d->kids[2]->loc, fmt::format("expected ':default', found '{}'", toString(d->kids[2])));
           continue;
         }
-        if (!parseDefault(d->kids[3], fd)) continue;
+        parseDefault(d->kids[3], fd);  // on an error the field keeps default 0: no cascade
       }
       if (seen.count(fd.name)) {
         diags_.error(fd.loc, fmt::format("field '{}' declared twice", fd.name), {{seen[fd.name], "first declared here"}});
@@ -517,10 +517,11 @@ private:
       diags_.error(f->loc, "'top-goal' takes one goal: (top-goal GOAL)");
       return;
     }
-    if (mod_.topGoal) {
+    if (sawTopGoal_) {
       diags_.error(f->loc, "a second 'top-goal': a program has exactly one", {{mod_.topLoc, "the first is here"}});
       return;
     }
+    sawTopGoal_ = true;
     Scope scope;
     mod_.topGoal = goal(f->kids[1], scope);
     mod_.topVars = scope.next;
@@ -750,6 +751,7 @@ private:
   std::map<std::string, ConstDecl> consts_;
   std::set<std::string> rexNames_;
   std::set<std::string> included_;
+  bool sawTopGoal_ = false;
 };
 
 }  // namespace

@@ -176,7 +176,7 @@ private:
         auto v = parseDecimal(tok);
         if (!v) {
           diags_.error(loc, fmt::format("malformed integer '{}'", tok));
-          return nullptr;
+          return makeInt(loc, 0, tok);  // a placeholder: the enclosing form is not reported again
         }
         e = makeInt(loc, *v, tok);
       } else {
@@ -223,7 +223,7 @@ private:
     std::string tok = "#" + text_.substr(b, pos_ - b);
     if (base == 0 || tok.size() < 3) {
       diags_.error(loc, fmt::format("malformed integer '{}': expected #x or #b and digits", tok));
-      return nullptr;
+      return makeInt(loc, 0, tok);
     }
     i128 v = 0;
     for (size_t i = 2; i < tok.size(); ++i) {
@@ -233,12 +233,12 @@ private:
                   : 99;
       if (d >= base) {
         diags_.error(loc, fmt::format("malformed integer '{}'", tok));
-        return nullptr;
+        return makeInt(loc, 0, tok);
       }
       v = v * base + d;
       if (v > pow2(100)) {
         diags_.error(loc, fmt::format("integer literal '{}' does not fit in 64 bits", tok));
-        return nullptr;
+        return makeInt(loc, 0, tok);
       }
     }
     return makeInt(loc, v, tok);
@@ -250,7 +250,7 @@ private:
     while (true) {
       if (pos_ >= text_.size()) {
         diags_.error(loc, "unterminated string");
-        return nullptr;
+        throw FatalError{};  // everything after the quote was swallowed: nothing more to say
       }
       char c = text_[pos_];
       if (c == '"') {

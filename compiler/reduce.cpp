@@ -538,7 +538,8 @@ private:
       diags_.error(v ? v->loc : t->loc,
                    fmt::format("compile-time variable '{}' is never bound in the derivation of this pair",
                                v && v->name ? *v->name : "?"),
-                   {{t->loc, fmt::format("in '{}'", shortText(r))}});
+                   r == v ? std::vector<std::pair<Loc, std::string>>{}
+                          : std::vector<std::pair<Loc, std::string>>{{t->loc, fmt::format("in '{}'", shortText(r))}});
       return kNoNode;
     }
     return isBool ? lower_.lowerBool(r) : lower_.lower(r);

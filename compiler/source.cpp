@@ -43,6 +43,7 @@ bool DiagEngine::report(Diagnostic d) {
 
 static std::string renderOne(const SourceManager& sm, const Loc& loc, const char* kind,
                              const std::string& msg) {
+  if (!loc.valid() && std::string(kind) == "note") return fmt::format("note: {}\n", msg);
   std::string out = fmt::format("{}: {}: {}\n", sm.format(loc), kind, msg);
   if (loc.valid()) {
     std::string_view line = sm.lineText(loc);
