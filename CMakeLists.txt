@@ -38,26 +38,64 @@ find_path(Z3_INCLUDE_DIR z3++.h REQUIRED)
 target_include_directories(gapps_core PRIVATE ${Z3_INCLUDE_DIR})
 target_link_libraries(gapps_core PRIVATE ${Z3_LIB})
 
+# The co-simulation harness (sim/): linked into every Verilator model `gapps cosim` builds.
+file(GLOB GAPPS_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sim/*.cpp)
+add_library(gapps_sim STATIC ${GAPPS_SIM_SOURCES})
+target_include_directories(gapps_sim PUBLIC ${CMAKE_SOURCE_DIR}/sim)
+target_link_libraries(gapps_sim PUBLIC gapps_core CLI11::CLI11)
+
 file(GLOB GAPPS_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/compiler/driver/*.cpp)
 add_executable(gapps ${GAPPS_DRIVER_SOURCES})
 target_link_libraries(gapps PRIVATE gapps_core CLI11::CLI11)
 target_compile_definitions(gapps PRIVATE GAPPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# What `gapps cosim` links a model with (compiler/driver/cosim_model.cpp): these very libraries.
+target_link_libraries(gapps PRIVATE gapps_sim)
+set(GAPPS_SIM_SANITIZE "")
+if(GAPPS_SANITIZE OR GAPPS_FUZZ)
+  set(GAPPS_SIM_SANITIZE "-fsanitize=address,undefined")
+endif()
+target_compile_definitions(gapps PRIVATE GAPPS_SIM_LIB="$<TARGET_FILE:gapps_sim>" GAPPS_CORE_LIB="$<TARGET_FILE:gapps_core>"
+  GAPPS_SIM_LINK_EXTRA="$<TARGET_FILE:fmt::fmt> ${Z3_LIB} ${GAPPS_SIM_SANITIZE}" GAPPS_SIM_CXX="${CMAKE_CXX_COMPILER}")
+
+# The program generator (tests/gen): the property test, `gapps-gen` and the reduction benchmark.
+add_library(gapps_gen STATIC ${CMAKE_SOURCE_DIR}/tests/gen/gen.cpp)
+target_include_directories(gapps_gen PUBLIC ${CMAKE_SOURCE_DIR}/tests/gen)
+add_executable(gapps-gen ${CMAKE_SOURCE_DIR}/tests/gen/gapps_gen_main.cpp)
+target_link_libraries(gapps-gen PRIVATE gapps_gen gapps_core CLI11::CLI11)
+add_executable(gapps_reduce_bench ${CMAKE_SOURCE_DIR}/bench/reduce_bench.cpp)
+target_link_libraries(gapps_reduce_bench PRIVATE gapps_core)
 
 enable_testing()
 file(GLOB GAPPS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
 add_executable(gapps_tests ${GAPPS_TEST_SOURCES})
 target_link_libraries(gapps_tests PRIVATE gapps_core GTest::gtest GTest::gtest_main)
+target_link_libraries(gapps_tests PRIVATE gapps_gen)
+target_link_libraries(gapps_tests PRIVATE gapps_sim)
 target_compile_definitions(gapps_tests PRIVATE GAPPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 include(GoogleTest)
 gtest_discover_tests(gapps_tests DISCOVERY_TIMEOUT 60)
 
 add_test(NAME golden COMMAND ${CMAKE_SOURCE_DIR}/tests/golden/run.sh $<TARGET_FILE:gapps>)
 add_test(NAME cli COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/run.sh $<TARGET_FILE:gapps>)
+# Co-simulation (tests/cosim): Verilator against the evaluator, Icarus test benches. Built
+# models are cached in the build directory, so a second run skips the Verilator builds.
+foreach(t rules corrupt random)
+  add_test(NAME cosim_${t} COMMAND ${CMAKE_SOURCE_DIR}/tests/cosim/${t}.sh $<TARGET_FILE:gapps>
+    ${CMAKE_BINARY_DIR}/cosim-cache $<TARGET_FILE:gapps-gen>)
+endforeach()
+add_test(NAME cosim_testbench COMMAND ${CMAKE_SOURCE_DIR}/tests/cosim/testbench.sh $<TARGET_FILE:gapps>)
+set_tests_properties(cosim_rules cosim_corrupt cosim_random cosim_testbench PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+# The Verilog backend: golden output of two examples; lint (3 tools x 2 selectors) of every example and generated programs.
+add_test(NAME verilog_golden COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/golden.sh $<TARGET_FILE:gapps>)
+add_test(NAME verilog_lint COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/lint.sh $<TARGET_FILE:gapps> $<TARGET_FILE:gapps-gen>)
+# Synthesis and formal equivalence with yosys/nextpnr (tests/synth): about a minute each.
+foreach(t synth equiv)
+  add_test(NAME synth_${t} COMMAND ${CMAKE_SOURCE_DIR}/tests/synth/${t}.sh $<TARGET_FILE:gapps>)
+  set_tests_properties(synth_${t} PROPERTIES TIMEOUT 600)
+endforeach()
 if(GAPPS_FUZZ)
   add_executable(fuzz_compile ${CMAKE_SOURCE_DIR}/fuzz/fuzz_compile.cpp)
   target_link_libraries(fuzz_compile PRIVATE gapps_core)
   target_link_options(fuzz_compile PRIVATE -fsanitize=fuzzer)
   target_compile_definitions(fuzz_compile PRIVATE GAPPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  # The regressions again, through the fuzz binary itself (-runs=0: each file once).
-  add_test(NAME fuzz_regressions COMMAND fuzz_compile -runs=0 ${CMAKE_SOURCE_DIR}/tests/fuzz/regressions)
 endif()

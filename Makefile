@@ -3,8 +3,10 @@
 JOBS ?= $(shell nproc)
 BUILD ?= build
 ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 300
 
-.PHONY: all deps build demo test test-asan bench clean
+.PHONY: all deps build demo test test-asan test-fuzz fuzz bench clean
 
 all: build
 
@@ -23,6 +25,7 @@ demo: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	$(MAKE) test-asan
+	$(MAKE) test-fuzz
 
 # The whole suite again under AddressSanitizer and UndefinedBehaviorSanitizer.
 test-asan: deps
@@ -30,8 +33,21 @@ test-asan: deps
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS)
 
+# libFuzzer over compileText (clang, ASan+UBSan): `make fuzz FUZZ_SECONDS=N` keeps its
+# corpus in $(FUZZ_BUILD)/corpus; `make test-fuzz` runs 60 s from the seeds only.
+$(FUZZ_BUILD)/Makefile: CMakeLists.txt
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAPPS_FUZZ=ON >/dev/null
+
+fuzz: deps $(FUZZ_BUILD)/Makefile
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_compile
+	bash tests/fuzz/run.sh $(FUZZ_BUILD)/fuzz_compile $(FUZZ_SECONDS) $(FUZZ_BUILD)/corpus
+
+test-fuzz: deps $(FUZZ_BUILD)/Makefile
+	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_compile
+	bash tests/fuzz/run.sh $(FUZZ_BUILD)/fuzz_compile 60
+
 bench: build
 	@bash bench/run.sh $(BUILD)
 
 clean:
-	rm -rf $(BUILD) $(ASAN_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)

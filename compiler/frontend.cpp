@@ -111,9 +111,23 @@ public:
       diags.error(from, fmt::format("cannot open '{}': {}", path, std::strerror(errno)));
       return -1;
     }
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return sm.add(path, ss.str());
+    // Read in chunks up to a limit: a device that never ends (/dev/zero) or a
+    // runaway generated file stops with an error instead of exhausting memory.
+    constexpr size_t kMaxSourceBytes = size_t{64} << 20;
+    std::string text;
+    char buf[1 << 16];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+      text.append(buf, static_cast<size_t>(in.gcount()));
+      if (text.size() > kMaxSourceBytes) {
+        diags.error(from, fmt::format("'{}' is larger than {} MiB: not read", path, kMaxSourceBytes >> 20));
+        return -1;
+      }
+    }
+    if (in.bad()) {
+      diags.error(from, fmt::format("cannot read '{}': {}", path, std::strerror(errno)));
+      return -1;
+    }
+    return sm.add(path, std::move(text));
   }
 
 private:
@@ -698,6 +712,15 @@ private:
         gs.push_back(g);
       }
       if (!ok) return nullptr;
+      // An n-ary and folds into a chain n deep (and prio-and into n of them):
+      // bounded so that the goal stays within kMaxTermDepth (term.h).
+      constexpr size_t kMaxConjuncts = kMaxTermDepth / 2;
+      if ((h == "and" || h == "prio-and") && gs.size() > kMaxConjuncts) {
+        diags_.error(e->loc, fmt::format("'{}' of {} goals: at most {} (it folds into a chain that deep); group "
+                                         "them in rules",
+                                         h, gs.size(), kMaxConjuncts));
+        return nullptr;
+      }
       if (gs.size() == 1 && h != "prio" && h != "prio-and") return gs[0];
       if (h == "and") {
         // n-ary and folds left: (and (and A B) C)

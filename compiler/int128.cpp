@@ -29,8 +29,9 @@ std::optional<i128> parseDecimal(const std::string& s) {
   const i128 limit = pow2(126);
   for (; i < s.size(); ++i) {
     if (s[i] < '0' || s[i] > '9') return std::nullopt;
-    v = v * 10 + (s[i] - '0');
-    if (v > limit) return std::nullopt;
+    int d = s[i] - '0';
+    if (v > (limit - d) / 10) return std::nullopt;  // checked before the step: v * 10 must not overflow
+    v = v * 10 + d;
   }
   return neg ? -v : v;
 }

@@ -11,6 +11,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace gapps {
 
 RexLowering::RexLowering(const Module& mod, ExprDag& dag, TermArena& terms, DiagEngine& diags)
@@ -54,7 +56,17 @@ NodeId RexLowering::lower(const Term* t) {
   if (v != byValue_.end()) {
     n = v->second;
   } else {
+    if (nesting_ >= kMaxRexNesting) {
+      if (!nestingReported_)
+        diags_.error(t->loc, fmt::format("a Rex expression nested deeper than {} levels (after defrex expansion)",
+                                         kMaxRexNesting),
+                     {callChain_.end() - std::min<ptrdiff_t>(3, static_cast<ptrdiff_t>(callChain_.size())), callChain_.end()});
+      nestingReported_ = true;
+      return kNoNode;
+    }
+    ++nesting_;
     n = lowerUncached(t);
+    --nesting_;
     // Errors inside a defrex body depend on the call chain only for the notes; the
     // value is the same, so the result is cached either way.
     byValue_.emplace(t, n);
@@ -212,7 +224,7 @@ NodeId RexLowering::call(const Term* t) {
   if (static_cast<int>(callChain_.size()) >= kMaxRexDepth) {
     diags_.error(t->loc, fmt::format("defrex expansion deeper than {} calls (a function that calls itself without end?)",
                                      kMaxRexDepth),
-                 {callChain_.end() - 3, callChain_.end()});
+                 {callChain_.end() - std::min<ptrdiff_t>(3, static_cast<ptrdiff_t>(callChain_.size())), callChain_.end()});
     return kNoNode;
   }
   const size_t argc = t->kids.size() - 1;
@@ -228,6 +240,13 @@ NodeId RexLowering::call(const Term* t) {
     }
     if (!ok) continue;
     const Term* body = terms_.resolve(terms_.instantiate(d.body, base), env);
+    if (terms_.overflowed()) {  // see term.h: the expansion is not lowered
+      if (terms_.takeOverflowReport())
+        diags_.error(t->loc, fmt::format("the expansion of '{}' grows past {} levels of nesting or {} nodes", name,
+                                         kMaxTermDepth, kMaxTermSize),
+                     callChain_);
+      return kNoNode;
+    }
     callChain_.push_back({t->loc, fmt::format("in the expansion of '{}' by the function '{}' defined here",
                                               toString(t), d.headText)});
     NodeId n = lower(body);

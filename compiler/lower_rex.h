@@ -43,8 +43,14 @@ private:
   std::unordered_map<const Term*, NodeId, TermHash, TermEq> byValue_;
   std::unordered_map<std::string, Loc> stringLocs_;
   std::vector<std::pair<Loc, std::string>> callChain_;  // defrex expansions in progress
+  int nesting_ = 0;                                      // lower() calls in progress
+  bool nestingReported_ = false;
 };
 
 constexpr int kMaxRexDepth = 256;
+// Rex operators nested in one expression after defrex expansion (each call
+// adds its body's depth): past this, an error instead of a C++ stack overflow.
+// It also bounds the depth of the DAG every later phase walks.
+constexpr int kMaxRexNesting = 10000;
 
 }  // namespace gapps

@@ -52,7 +52,8 @@ std::string toString(const SExpr* e) {
 }
 
 static bool isSymbolChar(unsigned char c) {
-  return std::isalnum(c) || std::strchr("-*?!+<>=/_.:", c) != nullptr;  // ":" for keywords such as :default
+  // c != 0: strchr finds the terminating NUL, which would make NUL bytes symbol characters.
+  return c != 0 && (std::isalnum(c) || std::strchr("-*?!+<>=/_.:", c) != nullptr);  // ":" for keywords such as :default
 }
 
 namespace {
@@ -175,7 +176,10 @@ private:
       if (numeric) {
         auto v = parseDecimal(tok);
         if (!v) {
-          diags_.error(loc, fmt::format("malformed integer '{}'", tok));
+          bool digits = tok.find_first_not_of("0123456789", tok[0] == '-' || tok[0] == '+' ? 1 : 0) == std::string::npos;
+          std::string shown = tok.size() > 40 ? tok.substr(0, 37) + "..." : tok;
+          diags_.error(loc, digits ? fmt::format("integer literal '{}' does not fit in 64 bits", shown)
+                                   : fmt::format("malformed integer '{}'", shown));
           return makeInt(loc, 0, tok);  // a placeholder: the enclosing form is not reported again
         }
         e = makeInt(loc, *v, tok);
@@ -191,7 +195,7 @@ private:
       advance();
       // Skip the rest of a run of garbage bytes: one error is enough.
       while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_])) &&
-             !isSymbolChar(text_[pos_]) && !std::strchr("()[]\";", text_[pos_]))
+             !isSymbolChar(text_[pos_]) && (text_[pos_] == 0 || !std::strchr("()[]\";", text_[pos_])))
         advance();
       return nullptr;
     }

@@ -35,6 +35,8 @@
 
 #include <algorithm>
 #include <deque>
+#include <iterator>
+#include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -70,6 +72,20 @@ using Pairs = std::vector<RawPair>;
 
 struct LimitError {};
 
+// Goals nested in one derivation (eval() calls within eval() calls). A goal
+// term nests at most kMaxTermDepth (term.h), and each rule application adds a
+// few levels; past this the reduction stops with an error instead of
+// overflowing the C++ stack (compile.cpp gives the compilation a large one).
+constexpr int kMaxGoalNesting = 2 * kMaxTermDepth;
+
+struct NestGuard {
+  explicit NestGuard(int& n) : n_(n) { ++n_; }
+  ~NestGuard() { --n_; }
+  NestGuard(const NestGuard&) = delete;
+  NestGuard& operator=(const NestGuard&) = delete;
+  int& n_;
+};
+
 class Reducer {
 public:
   Reducer(std::shared_ptr<const Module> mod, TermArena& terms, DiagEngine& diags, const ReduceOptions& opts)
@@ -79,6 +95,59 @@ public:
     trueNode_ = node(CondNode{});
     notSym_ = terms_.sym("not", Loc{});
     eqSym_ = terms_.sym("=", Loc{});
+    terms_.enableGrowthChecks();  // from here on terms are built by substitution: term.h
+    buildRuleIndex();
+  }
+
+  // ---- rule index ----------------------------------------------------------
+  //
+  // A goal can unify only with heads of its kind whose pattern has the same
+  // principal functor (symbol, number, string, or list head and length), so the
+  // single-head rules are indexed by that key; rules whose pattern (or list head)
+  // is a variable match any goal and are in every list. Without the index each
+  // goal tried every rule: O(goals x rules), quadratic in the program. Building
+  // it is O(rules x distinct keys) at worst, O(rules) in the usual case of few
+  // variable patterns; lists keep source order.
+  static std::optional<std::string> patternKey(bool maint, const Term* t, Env env) {
+    t = TermArena::walk(t, env);
+    std::string k = maint ? "m" : "a";
+    switch (t->kind) {
+      case TermKind::Var: return std::nullopt;
+      case TermKind::Sym: return k + "s" + *t->name;
+      case TermKind::Str: return k + "t" + *t->name;
+      case TermKind::Int: return k + "i" + toString(t->ival);
+      case TermKind::List: {
+        k += "l" + std::to_string(t->size());
+        if (t->size() == 0) return k;
+        const Term* h = TermArena::walk(t->kids[0], env);
+        if (h->kind == TermKind::Var) return std::nullopt;
+        if (h->kind == TermKind::Sym) return k + ":" + *h->name;
+        return k + ":" + toString(h);
+      }
+    }
+    return std::nullopt;
+  }
+  void buildRuleIndex() {
+    std::unordered_map<std::string, std::vector<size_t>> byKey;
+    for (size_t i = 0; i < mod_.rules.size(); ++i) {
+      const GoalHead& h = mod_.rules[i].heads[0];
+      auto k = patternKey(h.maint, h.pattern, nullptr);
+      if (k) byKey[*k].push_back(i);
+      else wildRules_.push_back(i);
+      allRules_.push_back(i);
+    }
+    for (auto& [k, v] : byKey) {
+      std::vector<size_t> merged;
+      std::merge(v.begin(), v.end(), wildRules_.begin(), wildRules_.end(), std::back_inserter(merged));
+      ruleIndex_.emplace(k, std::move(merged));
+    }
+  }
+  // The rules that may match goal g (ach/maint PAT ARGS), in source order.
+  const std::vector<size_t>& candidateRules(const Term* g, Env env) const {
+    auto k = patternKey(g->head() == "maint", g->kids[1], env);
+    if (!k) return allRules_;
+    auto it = ruleIndex_.find(*k);
+    return it == ruleIndex_.end() ? wildRules_ : it->second;
   }
 
   std::unique_ptr<Program> run() {
@@ -177,21 +246,38 @@ private:
                  chainNotes());
     throw LimitError{};
   }
+  // Stops once a term has grown past the limits of term.h, reporting at `at`
+  // (unless the Rex lowering reported it first).
+  // O(1) unless it stops: the text of `goal` is made only for the message.
+  void checkGrowth(Loc at, const char* what, const Term* goal = nullptr) {
+    if (!terms_.overflowed()) return;
+    if (terms_.takeOverflowReport()) {
+      std::string where = goal ? fmt::format("the reduction of '{}'", shortText(goal)) : std::string(what);
+      diags_.error(at,
+                   fmt::format("a term grows past {} levels of nesting or {} nodes in {} (a rule that wraps its "
+                               "variables, or uses one twice, at each step without end?)",
+                               kMaxTermDepth, kMaxTermSize, where),
+                   chainNotes());
+    }
+    throw LimitError{};
+  }
   // A goal as the user wrote it: (ach P) for an ach with no Rex arguments.
-  static std::string goalText(const Term* g) {
-    if (g->kind != TermKind::List) return toString(g);
+  // `limit`: the text may stop once it is longer (shortText), so that naming a
+  // deep goal costs O(limit), not O(size of the goal).
+  static std::string goalText(const Term* g, size_t limit = SIZE_MAX) {
+    if (g->kind != TermKind::List) return toString(g, limit);
     const std::string& h = g->head();
     if ((h == "ach" || h == "maint") && g->size() == 3 && g->kids[2]->size() == 0)
-      return "(" + h + " " + toString(g->kids[1]) + ")";
+      return "(" + h + " " + toString(g->kids[1], limit) + ")";
     if (h == "and" || h == "or" || h == "not" || h == "prio" || h == "prio-and") {
       std::string s = "(" + h;
-      for (size_t i = 1; i < g->size(); ++i) s += " " + goalText(g->kids[i]);
+      for (size_t i = 1; i < g->size() && s.size() <= limit; ++i) s += " " + goalText(g->kids[i], limit);
       return s + ")";
     }
-    return toString(g);
+    return toString(g, limit);
   }
   static std::string shortText(const Term* g) {
-    std::string s = goalText(g);
+    std::string s = goalText(g, 121);
     if (s.size() > 120) s = s.substr(0, 117) + "...";
     return s;
   }
@@ -200,6 +286,12 @@ private:
   // ---- evaluation ----------------------------------------------------------
 
   Pairs eval(const Term* g, Env env) {
+    NestGuard nest(evalNesting_);
+    if (evalNesting_ > kMaxGoalNesting) {
+      diags_.error(g->loc, fmt::format("goals nested deeper than {} levels in the reduction", kMaxGoalNesting),
+                   chainNotes());
+      throw LimitError{};
+    }
     const std::string& h = g->head();
     if (h == "do") return evalDo(g, env);
     if (h == "and") return evalAnd(g, env);
@@ -300,6 +392,7 @@ private:
       std::vector<const CondNode*> dom;
       if (i + 1 < alts.size())
         for (const RawPair& q : p) dom.push_back(subst(q.cond, q.env));
+      checkGrowth(g->loc, "a 'prio'");
       for (RawPair& q : p) q.cond = conj(guards, q.cond, false);
       checkSize(out.size() + p.size(), g);
       out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
@@ -370,7 +463,11 @@ private:
         const Term* ra = terms_.resolve(a, r.env);
         const Term* rb = terms_.resolve(b, r.env);
         if (ra->ground && rb->ground) {
-          NodeId na = lower_.lower(ra), nb = lower_.lower(rb);
+          // A bool field's values are lowered as bools, so that the literals 0 and 1
+          // are false and true here as they are in the stored action.
+          const bool isBool = mod_.fields[i].type.kind == VType::Bool;
+          NodeId na = isBool ? lower_.lowerBool(ra) : lower_.lower(ra);
+          NodeId nb = isBool ? lower_.lowerBool(rb) : lower_.lower(rb);
           if (na != kNoNode && nb != kNoNode && na == nb) {
             test = nullptr;  // identical: mergeable, no run-time test
           } else if (na != kNoNode && nb != kNoNode && prog_->dag.isConst(na) && prog_->dag.isConst(nb)) {
@@ -399,7 +496,9 @@ private:
   const Term* mergeBody(const MergeDef& d, const Term* a, const Term* b) {
     int base = terms_.freshVars(d.nvars);
     Env e = terms_.bind(terms_.bind(nullptr, base, a), base + 1, b);
-    return terms_.resolve(terms_.instantiate(d.body, base), e);
+    const Term* r = terms_.resolve(terms_.instantiate(d.body, base), e);
+    checkGrowth(d.loc, "a merge");
+    return r;
   }
 
   // Unifies a rule head (template, renamed to `base`) with the goal (ach PAT [ARGS])
@@ -427,6 +526,7 @@ private:
     for (auto it = kept.rbegin(); it != kept.rend(); ++it) out = terms_.bind(out, it->first, terms_.resolve(it->second, e));
     Ctx saved = ctx_;
     ctx_ = {terms_.resolve(goal, e), r.loc};
+    checkGrowth(goal->loc, "a goal", goal);
     if (static_cast<int>(chain_.size()) >= opts_.maxDepth) {
       diags_.error(goal->loc,
                    fmt::format("reduction deeper than {} nested rule applications (--max-depth): '{}'", opts_.maxDepth,
@@ -443,6 +543,7 @@ private:
 
   Pairs evalGoal(const Term* g, Env env) {
     const Term* rg = terms_.resolve(g, env);
+    checkGrowth(g->loc, "a goal", g);
     if (rg->ground) {
       auto it = memo_.find(rg);
       if (it != memo_.end()) {
@@ -451,15 +552,22 @@ private:
         return out;
       }
     }
-    std::string key = variantKey(rg, nullptr);
-    if (onChain_.count(key)) {
+    // A ground goal is its own only variant: it is looked up by value (its cached
+    // hash, then structure), in O(1) rather than a key as long as its text, which
+    // for a large goal on a long chain would cost O(depth x size) time and memory.
+    std::string key = rg->ground ? std::string() : variantKey(rg, nullptr);
+    if (rg->ground ? groundOnChain_.count(rg) > 0 : onChain_.count(key) > 0) {
       diags_.error(g->loc, fmt::format("the goal '{}' recurs in its own reduction", shortText(rg)), chainNotes());
       return {};
     }
-    onChain_.insert(key);
+    if (rg->ground)
+      groundOnChain_.insert(rg);
+    else
+      onChain_.insert(key);
     Pairs out;
     bool matched = false;
-    for (const GoalRule& r : mod_.rules) {
+    for (size_t ri : candidateRules(g, env)) {
+      const GoalRule& r = mod_.rules[ri];
       int base = terms_.freshVars(r.nvars);
       Env e = env;
       if (!matchHead(r.heads[0], g, base, e)) continue;
@@ -468,7 +576,10 @@ private:
       checkSize(out.size() + p.size(), g);
       out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
     }
-    onChain_.erase(key);
+    if (rg->ground)
+      groundOnChain_.erase(rg);
+    else
+      onChain_.erase(key);
     if (!matched) diags_.warning(g->loc, fmt::format("no rule matches the goal '{}'", shortText(rg)), chainNotes());
     if (out.empty()) prog_->emptyGoals.push_back({goalText(rg), g->loc, !matched});
     if (rg->ground) {
@@ -484,6 +595,7 @@ private:
         }
         p.env = nullptr;
       }
+      checkGrowth(g->loc, "a goal", g);
       memo_.emplace(rg, out);
       for (RawPair& p : out) p.env = env;
     }
@@ -503,19 +615,39 @@ private:
     }
     return lowerCondUncached(c, env, real);
   }
+  // Lowers the operands of the and-tree at c, left to right, into ops; an operand
+  // that is an And is opened unless it is ground and already lowered. Stops at
+  // the first error or false operand: returns false with *stop set to it.
+  bool collectAnd(const CondNode* c, Env env, bool real, std::vector<NodeId>& ops, NodeId* stop) {
+    bool r = real || c->product;
+    for (const CondNode* k : {c->a, c->b}) {
+      if (k->kind == CondNode::And && !(k->ground && (r ? realCache_ : dropCache_).count(k))) {
+        if (!collectAnd(k, env, r, ops, stop)) return false;
+        continue;
+      }
+      NodeId n = lowerCond(k, env, r);
+      if (n == kNoNode || prog_->dag.isFalse(n)) {
+        *stop = n;
+        return false;
+      }
+      ops.push_back(n);
+    }
+    return true;
+  }
   NodeId lowerCondUncached(const CondNode* c, Env env, bool real) {
     ExprDag& dag = prog_->dag;
     switch (c->kind) {
       case CondNode::True: return dag.trueNode();
       case CondNode::Leaf: return lowerTerm(c->term, env, true);
       case CondNode::And: {
-        bool r = real || c->product;
-        NodeId a = lowerCond(c->a, env, r);
-        if (a == kNoNode) return kNoNode;
-        if (dag.isFalse(a)) return a;
-        NodeId b = lowerCond(c->b, env, r);
-        if (b == kNoNode) return kNoNode;
-        return dag.mkAnd({a, b});
+        // The operands of the whole and-tree, then one mkAnd: a condition of k
+        // conjuncts costs O(k). (An mkAnd per And node re-flattens its right
+        // operand, up to kFlatten operands, at every level: O(k x kFlatten) time
+        // and as many DAG nodes per pair, which dominated deep reductions.)
+        std::vector<NodeId> ops;
+        NodeId stop = kNoNode;
+        if (!collectAnd(c, env, real, ops, &stop)) return stop;
+        return dag.mkAnd(std::move(ops));
       }
       case CondNode::Guard: {
         if (!real) return dag.trueNode();
@@ -533,6 +665,7 @@ private:
 
   NodeId lowerTerm(const Term* t, Env env, bool isBool) {
     const Term* r = terms_.resolve(t, env);
+    checkGrowth(t->loc, "a Rex expression");
     if (!r->ground) {
       const Term* v = firstVar(r, nullptr);
       diags_.error(v ? v->loc : t->loc,
@@ -653,8 +786,13 @@ private:
   Ctx ctx_{nullptr, Loc{}};
   std::vector<ChainEntry> chain_;
   std::unordered_set<std::string> onChain_;
+  std::unordered_set<const Term*, TermHash, TermEq> groundOnChain_;
   std::unordered_map<const Term*, Pairs, TermHash, TermEq> memo_;
   std::unordered_map<const CondNode*, NodeId> realCache_, dropCache_;
+  int evalNesting_ = 0;
+  std::unordered_map<std::string, std::vector<size_t>> ruleIndex_;  // pattern key -> candidate rules
+  std::vector<size_t> wildRules_;                                   // rules with a variable pattern
+  std::vector<size_t> allRules_;
 };
 
 }  // namespace

@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace gapps {
 
 int SourceManager::add(std::string path, std::string text) {
@@ -44,15 +46,29 @@ bool DiagEngine::report(Diagnostic d) {
 static std::string renderOne(const SourceManager& sm, const Loc& loc, const char* kind,
                              const std::string& msg) {
   if (!loc.valid() && std::string(kind) == "note") return fmt::format("note: {}\n", msg);
-  std::string out = fmt::format("{}: {}: {}\n", sm.format(loc), kind, msg);
+  // No location (a file that cannot be read): the program's name stands in front.
+  std::string out = fmt::format("{}: {}: {}\n", loc.valid() ? sm.format(loc) : "gapps", kind, msg);
   if (loc.valid()) {
     std::string_view line = sm.lineText(loc);
+    // A long line (a generated or garbage file can be one line of megabytes) is
+    // shown as a window of kWindow bytes around the column, so that a message
+    // costs O(1) and not the length of the line.
+    constexpr int kWindow = 160;
+    int col = loc.col;
+    std::string prefix, suffix;
+    if (static_cast<int>(line.size()) > kWindow) {
+      size_t from = static_cast<size_t>(std::max(0, std::min(col - 1 - kWindow / 2, static_cast<int>(line.size()) - kWindow)));
+      if (from > 0) prefix = "...";
+      if (from + kWindow < line.size()) suffix = "...";
+      line = line.substr(from, kWindow);
+      col -= static_cast<int>(from) - static_cast<int>(prefix.size());
+    }
     // Control bytes would garble a terminal: show them as '?'.
-    std::string shown(line);
+    std::string shown = prefix + std::string(line) + suffix;
     for (char& c : shown)
       if (static_cast<unsigned char>(c) < 0x20 && c != '\t') c = '?';
     out += fmt::format("  {}\n  ", shown);
-    for (int i = 1; i < loc.col && i - 1 < static_cast<int>(shown.size()); ++i)
+    for (int i = 1; i < col && i - 1 < static_cast<int>(shown.size()); ++i)
       out += shown[i - 1] == '\t' ? '\t' : ' ';
     out += "^\n";
   }

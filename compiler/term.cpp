@@ -1,6 +1,7 @@
 // Compile-time terms, substitution and unification: see term.h.
 #include "term.h"
 
+#include <algorithm>
 #include <functional>
 #include <map>
 
@@ -36,7 +37,10 @@ const Term* TermArena::finish(Term&& t) {
       for (const Term* k : t.kids) {
         h = mix(h, k->hash);
         t.ground = t.ground && k->ground;
+        t.depth = std::max(t.depth, k->depth + 1);
+        t.treeSize = std::min<uint64_t>(t.treeSize + k->treeSize, uint64_t{1} << 62);
       }
+      if (checking_ && (t.depth > kMaxTermDepth || t.treeSize > kMaxTermSize)) overflow_ = true;
       break;
   }
   t.hash = h;
@@ -104,18 +108,27 @@ const Term* TermArena::walk(const Term* t, Env env) {
   return t;
 }
 
+// After an overflow (term.h) nothing more is substituted: the caller stops at
+// its next check, and until then no call recurses past kMaxTermDepth or spends
+// more than O(kMaxTermSize) on a term whose tree is exponentially large.
 const Term* TermArena::resolve(const Term* t, Env env) {
-  if (t->ground || !env) return t;
+  if (t->ground || !env || overflow_) return t;
   t = walk(t, env);
   if (t->kind != TermKind::List || t->ground) return t;
+  if (resolveLevel_ >= kMaxTermDepth) {
+    overflow_ = true;
+    return t;
+  }
   std::vector<const Term*> kids;
   kids.reserve(t->kids.size());
   bool changed = false;
+  ++resolveLevel_;
   for (const Term* k : t->kids) {
     const Term* r = resolve(k, env);
     changed = changed || r != k;
     kids.push_back(r);
   }
+  --resolveLevel_;
   if (!changed) return t;
   return list(std::move(kids), t->loc, t->square);
 }
@@ -185,7 +198,8 @@ bool termEqual(const Term* a, const Term* b) {
   return false;
 }
 
-static void print(const Term* t, std::string& out) {
+static void print(const Term* t, std::string& out, size_t limit) {
+  if (out.size() > limit) return;
   switch (t->kind) {
     case TermKind::Sym: out += *t->name; break;
     case TermKind::Int: out += toString(t->ival); break;
@@ -202,16 +216,19 @@ static void print(const Term* t, std::string& out) {
       out += t->square ? '[' : '(';
       for (size_t i = 0; i < t->kids.size(); ++i) {
         if (i) out += ' ';
-        print(t->kids[i], out);
+        print(t->kids[i], out, limit);
+        if (out.size() > limit) return;
       }
       out += t->square ? ']' : ')';
       break;
   }
 }
 
-std::string toString(const Term* t) {
+std::string toString(const Term* t) { return toString(t, SIZE_MAX); }
+
+std::string toString(const Term* t, size_t limit) {
   std::string s;
-  print(t, s);
+  print(t, s, limit);
   return s;
 }
 
@@ -232,7 +249,7 @@ static void variant(const Term* t, Env env, std::map<int, int>& names, std::stri
       out += ')';
       break;
     case TermKind::Str: out += '"' + *t->name + '"'; break;
-    default: print(t, out);
+    default: print(t, out, SIZE_MAX);
   }
 }
 

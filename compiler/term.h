@@ -33,6 +33,8 @@ struct Term {
   int var = -1;                       // Var: global id (template-local in rule templates)
   std::vector<const Term*> kids;
   uint64_t hash = 0;
+  int depth = 1;      // nesting of lists: an atom is 1
+  uint64_t treeSize = 1;  // nodes as a tree (shared subterms counted at each use), saturating
 
   bool isSym() const { return kind == TermKind::Sym; }
   bool isSym(const std::string& s) const { return kind == TermKind::Sym && *name == s; }
@@ -50,6 +52,18 @@ struct Binding {
   const Binding* parent;
 };
 using Env = const Binding*;  // nullptr: no bindings
+
+// Limits on the terms substitution builds. A term grows without end by a rule
+// that wraps its variable (ach (count (s ?n))), and exponentially in size (a
+// shared subterm used twice at each step, (p (f ?t ?t))); the functions on terms
+// recurse on the depth and walk the tree. The arena flags a term past either
+// limit (overflowed()), resolve() stops substituting from then on, and the
+// reducer and the Rex lowering stop there with a located error. Source forms
+// nest at most kMaxNesting (sexpr.h); an n-ary `and` folds into depth n. The
+// terms the front end builds from the source are not checked (their size is
+// the source's); the reducer turns the checks on (enableGrowthChecks()).
+constexpr int kMaxTermDepth = 10000;
+constexpr uint64_t kMaxTermSize = 1000000;
 
 class TermArena {
 public:
@@ -77,6 +91,16 @@ public:
   std::optional<Env> unify(const Term* a, const Term* b, Env env);
 
   size_t termCount() const { return terms_.size(); }
+  // A term past kMaxTermDepth or kMaxTermSize has been built (or resolve() would
+  // have recursed past kMaxTermDepth). Sticky.
+  bool overflowed() const { return overflow_; }
+  void enableGrowthChecks() { checking_ = true; }
+  // True once after an overflow, for the one place that reports it.
+  bool takeOverflowReport() {
+    bool first = overflow_ && !overflowReported_;
+    overflowReported_ = overflowReported_ || overflow_;
+    return first;
+  }
 
 private:
   const Term* finish(Term&& t);
@@ -85,6 +109,10 @@ private:
   std::deque<Binding> bindings_;
   std::unordered_set<std::string> names_;
   int nextVar_ = 0;
+  bool overflow_ = false;
+  bool checking_ = false;
+  bool overflowReported_ = false;
+  int resolveLevel_ = 0;
 };
 
 bool termEqual(const Term* a, const Term* b);
@@ -96,6 +124,8 @@ struct TermEq {
 };
 
 std::string toString(const Term* t);
+// The text of t, stopping soon after it passes `limit` bytes: O(limit).
+std::string toString(const Term* t, size_t limit);
 // A key equal for two terms iff they are the same up to renaming of variables.
 std::string variantKey(const Term* t, Env env);
 // The first variable in t (after env), or nullptr.

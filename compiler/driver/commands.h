@@ -28,6 +28,12 @@ std::unique_ptr<Compilation> compileOrReport(const CommonOptions& o);
 // Each command registers itself; `exitCode` is set by its callback.
 void registerReduce(CLI::App& app, int& exitCode);
 void registerEval(CLI::App& app, int& exitCode);
+void registerEmit(CLI::App& app, int& exitCode);
+void registerCheck(CLI::App& app, int& exitCode);
+void registerCosim(CLI::App& app, int& exitCode);
+void registerTestbench(CLI::App& app, int& exitCode);
+void registerSynth(CLI::App& app, int& exitCode);
+void registerEquiv(CLI::App& app, int& exitCode);
 
 extern const char* const kVersion;
 

@@ -12,6 +12,12 @@ int main(int argc, char** argv) {
   int exitCode = 0;
   registerReduce(app, exitCode);
   registerEval(app, exitCode);
+  registerEmit(app, exitCode);
+  registerCheck(app, exitCode);
+  registerCosim(app, exitCode);
+  registerTestbench(app, exitCode);
+  registerSynth(app, exitCode);
+  registerEquiv(app, exitCode);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,71 @@
+// `gapps check FILE`: completeness, dead pairs and empty goals, proved by Z3
+// (compiler/check.h); with -O, also what the optimisation removes, and a formal
+// proof that the optimised program behaves the same.
+#include <iostream>
+
+#include "../check.h"
+#include "../optimize.h"
+#include "commands.h"
+
+namespace gapps::driver {
+
+namespace {
+
+struct CheckCmdOptions {
+  CommonOptions common;
+  unsigned timeoutMs = 10000;
+  bool optimize = false;
+};
+
+}  // namespace
+
+void registerCheck(CLI::App& app, int& exitCode) {
+  auto* o = new CheckCmdOptions;  // lives as long as the process
+  CLI::App* sub = app.add_subcommand(
+      "check", "prove with Z3 whether some pair applies to every input, and find dead pairs and empty goals");
+  addCommonOptions(sub, o->common);
+  sub->get_option("--strict")
+      ->description("exit 1 when anything is found: incompleteness, a dead pair, an empty goal, an unknown "
+                    "answer or a compile warning");
+  sub->add_option("--timeout-ms", o->timeoutMs, "time budget of each solver query in ms; 0: none (default 10000)")
+      ->check(CLI::Range(0u, 86400000u));
+  sub->add_flag("-O,--optimize", o->optimize,
+                "also report the pairs and conjuncts -O drops, and prove the optimised program equivalent");
+  sub->callback([o, &exitCode] {
+    // The compile itself is not strict: a goal no rule matches is a finding
+    // to report here, not a reason to stop.
+    CommonOptions co = o->common;
+    co.strict = false;
+    auto c = compileOrReport(co);
+    if (!c) {
+      exitCode = 1;
+      return;
+    }
+    const Program& p = *c->program;
+    CheckOptions opts;
+    opts.timeoutMs = o->timeoutMs;
+    CheckResult r = checkProgram(p, opts);
+    std::cout << formatCheck(p, c->sources, r);
+    bool bad = !r.internalErrors.empty();
+    bool found = r.anyFinding() || c->diags.warningCount() > 0;
+    if (o->optimize) {
+      OptimizeReport rep;
+      Program q = optimizeProgram(p, opts, &rep);
+      std::cout << formatOptimizeReport(p, rep);
+      EquivResult eq = checkEquivalent(p, q, opts);
+      if (eq.equal == Verdict::Holds) {
+        std::cout << "-O: the optimised program is equivalent (proved for every input)\n";
+      } else if (eq.equal == Verdict::Unknown) {
+        std::cout << "-O: equivalence of the optimised program unknown: the solver ran out of time\n";
+        found = true;
+      } else {
+        std::cout << "gapps: internal error: the optimised program differs at " << formatInputs(p, eq.counterexample)
+                  << "\n";
+        bad = true;
+      }
+    }
+    exitCode = bad || (o->common.strict && found) ? 1 : 0;
+  });
+}
+
+}  // namespace gapps::driver

@@ -1,0 +1,215 @@
+// `gapps cosim FILE [--selector linear|log|both] [--vectors N] [--seed S] [--vcd F]`:
+// co-simulation of the emitted Verilog against the reference evaluator.
+//
+// For each selector: emit the Verilog, find or build the Verilator model with
+// the harness (cosim_model.h), and run it; the harness (sim/harness.cpp) prints
+// `N vectors, M mismatches` and the first mismatches in full. `--verilog F.v`
+// co-simulates a given file instead of the emitted one (a hand-edited or
+// corrupted design; its ports must be the program's). Exit status: 0 when every
+// run had no mismatch, 1 on a mismatch, a compile error or a failed build, 2 on
+// bad usage.
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstring>
+#include <iostream>
+
+#include "../../sim/glue.h"
+#include "../../sim/hash.h"
+#include "../eda.h"
+#include "../verilog.h"
+#include "../verilog_names.h"
+#include "commands.h"
+#include "cosim_model.h"
+
+extern char** environ;
+
+namespace gapps::driver {
+
+namespace {
+
+struct CosimOptions {
+  CommonOptions common;
+  std::string selector = "both";
+  uint64_t vectors = 100000;
+  uint64_t seed = 1;
+  std::string vcd;
+  std::string verilog;
+  std::string cacheDir;
+  int show = 5;
+  int jobs = 2;
+  int threads = 1;
+  bool rebuild = false;
+  bool noProgress = false;
+  std::string only;
+};
+
+// Runs the harness with this process's stdout and stderr; its exit status.
+int runHarness(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid;
+  int e = posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ);
+  if (e != 0) {
+    std::cerr << fmt::format("gapps cosim: cannot run '{}': {}\n", argv[0], std::strerror(e));
+    return 1;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  std::cerr << fmt::format("gapps cosim: the harness was killed by signal {}\n", WTERMSIG(status));
+  return 1;
+}
+
+// wave.vcd -> wave.log.vcd when both selectors run.
+std::string vcdFor(const std::string& vcd, const std::string& selector, bool both) {
+  if (!both) return vcd;
+  size_t slash = vcd.rfind('/'), dot = vcd.rfind('.');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return vcd + "." + selector;
+  return vcd.substr(0, dot) + "." + selector + vcd.substr(dot);
+}
+
+int runCosim(const CosimOptions& o, bool selectorGiven) {
+  if (!o.verilog.empty() && selectorGiven) {
+    std::cerr << "gapps cosim: --verilog co-simulates the given file; --selector does not apply\n";
+    return 2;
+  }
+  if (!o.vcd.empty() && !o.only.empty()) {
+    std::cerr << "gapps cosim: --vcd and --only do not go together\n";
+    return 2;
+  }
+  auto c = compileOrReport(o.common);
+  if (!c) return 1;
+  std::vector<Diagnostic> nameErrors;
+  VerilogNames names = assignVerilogNames(*c->program, c->sources, &nameErrors);
+  if (!nameErrors.empty()) {
+    DiagEngine diags(c->sources);
+    for (auto& d : nameErrors) diags.report(std::move(d));
+    std::cerr << diags.render();
+    return 1;
+  }
+  std::vector<std::string> selectors;
+  if (!o.verilog.empty()) selectors = {"given"};
+  else if (o.selector == "both") selectors = {"linear", "log"};
+  else selectors = {o.selector};
+
+  int worst = 0;
+  for (const std::string& sel : selectors) {
+    std::string verilog;
+    if (sel == "given") {
+      bool ok = false;
+      verilog = eda::readFile(o.verilog, &ok);
+      if (!ok) {
+        std::cerr << fmt::format("gapps cosim: cannot read '{}'\n", o.verilog);
+        return 1;
+      }
+    } else {
+      EmitOptions eo;
+      eo.selector = sel == "linear" ? SelectorKind::Linear : SelectorKind::Log;
+      eo.toolVersion = kVersion;
+      EmitResult r = emitVerilog(*c->program, c->sources, eo);
+      if (!r.ok()) {
+        DiagEngine diags(c->sources);
+        for (auto& d : r.errors) diags.report(std::move(d));
+        std::cerr << diags.render();
+        return 1;
+      }
+      verilog = std::move(r.verilog);
+    }
+    sim::GlueOptions go;
+    go.selector = sel;
+    go.verilogHash = sim::hashText(verilog);
+    go.emitted = sel != "given";
+    go.toolVersion = kVersion;
+    sim::ModelSources src = sim::generateModelSources(*c->program, names, go);
+
+    ModelRequest req;
+    req.module = names.module;
+    req.label = sel == "given" ? o.verilog : sel + " selector";
+    req.verilog = verilog;
+    req.wrapperModule = src.wrapperModule;
+    req.wrapper = src.wrapper;
+    req.glue = src.glue;
+    req.config = src.config;
+    req.trace = !o.vcd.empty();
+    req.givenVerilog = sel == "given";
+    req.rebuild = o.rebuild;
+    req.jobs = o.jobs;
+    req.cacheDir = o.cacheDir;
+    std::string err;
+    std::string harness = ensureModel(req, &err);
+    if (harness.empty()) {
+      std::cerr << "gapps cosim: error: " << err << "\n";
+      return 1;
+    }
+    std::vector<std::string> argv = {harness,
+                                     o.common.file,
+                                     "--max-depth",
+                                     std::to_string(o.common.maxDepth),
+                                     "--max-pairs",
+                                     std::to_string(o.common.maxPairs),
+                                     "--vectors",
+                                     std::to_string(o.vectors),
+                                     "--seed",
+                                     std::to_string(o.seed),
+                                     "--show",
+                                     std::to_string(o.show)};
+    if (o.common.strict) argv.push_back("--strict");
+    if (!o.vcd.empty()) {
+      argv.push_back("--vcd");
+      argv.push_back(vcdFor(o.vcd, sel, selectors.size() > 1));
+    }
+    if (!o.only.empty()) {
+      argv.push_back("--only");
+      argv.push_back(o.only);
+    }
+    if (o.noProgress) argv.push_back("--no-progress");
+    if (o.threads > 1) {
+      argv.push_back("--threads");
+      argv.push_back(std::to_string(o.threads));
+    }
+    std::cout << std::flush;
+    int rc = runHarness(argv);
+    worst = std::max(worst, rc);
+  }
+  return worst;
+}
+
+}  // namespace
+
+void registerCosim(CLI::App& app, int& exitCode) {
+  auto* o = new CosimOptions;  // lives as long as the process
+  CLI::App* sub = app.add_subcommand(
+      "cosim", "co-simulate the emitted Verilog (Verilator) against the reference evaluator");
+  addCommonOptions(sub, o->common);
+  CLI::Option* selOpt =
+      sub->add_option("--selector", o->selector, "the selector(s) to emit and check: linear, log or both (default both)")
+          ->check(CLI::IsMember({"linear", "log", "both"}));
+  sub->add_option("--vectors", o->vectors, "input vectors per selector: corners first, then random (default 100000)")
+      ->check(CLI::Range(static_cast<uint64_t>(1), static_cast<uint64_t>(1) << 40));
+  sub->add_option("--seed", o->seed, "seed of the random vectors (default 1)");
+  sub->add_option("--vcd", o->vcd,
+                  "write a waveform to F (a model built with --trace, cached apart); with both selectors, "
+                  "F.linear and F.log are inserted before the extension");
+  sub->add_option("--verilog", o->verilog,
+                  "co-simulate this Verilog file instead of the emitted design (same module and ports)");
+  sub->add_option("--cache-dir", o->cacheDir,
+                  "where built models are kept (default $GAPPS_CACHE_DIR, else ~/.cache/gapps/cosim)");
+  sub->add_option("--show", o->show, "mismatches printed in full (default 5)")->check(CLI::Range(0, 1000000));
+  sub->add_option("--jobs", o->jobs, "parallel compile jobs of a model build (default 2)")->check(CLI::Range(1, 64));
+  sub->add_option("--threads", o->threads,
+                  "threads computing the vectors and the evaluator's results; the model runs on one (default 1)")
+      ->check(CLI::Range(1, 64));
+  sub->add_flag("--rebuild", o->rebuild, "build the model again even if it is cached");
+  sub->add_flag("--no-progress", o->noProgress, "no progress lines on stderr");
+  sub->add_option("--only", o->only,
+                  "benchmarking: run only the model or only the evaluator over the vectors and report the speed")
+      ->check(CLI::IsMember({"model", "evaluator"}));
+  sub->callback([o, selOpt, &exitCode] { exitCode = runCosim(*o, selOpt->count() > 0); });
+}
+
+}  // namespace gapps::driver

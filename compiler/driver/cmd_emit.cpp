@@ -1,0 +1,72 @@
+// `gapps emit FILE [-o DIR] [--selector linear|log]`: the Verilog backend.
+// Writes DIR/<module>.v and DIR/<module>.json (the manifest) together, all or
+// nothing (output.h); a name that cannot be Verilog is a compile error (exit 1).
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "../optimize.h"
+#include "../output.h"
+#include "../verilog.h"
+#include "commands.h"
+
+namespace gapps::driver {
+
+namespace {
+
+struct EmitCmdOptions {
+  CommonOptions common;
+  std::string outDir = "out";
+  std::string selector = "log";
+  bool optimize = false;
+};
+
+}  // namespace
+
+void registerEmit(CLI::App& app, int& exitCode) {
+  auto* o = new EmitCmdOptions;  // lives as long as the process
+  CLI::App* sub = app.add_subcommand("emit", "write the program as synchronous Verilog and its JSON manifest");
+  addCommonOptions(sub, o->common);
+  sub->add_option("-o,--out-dir", o->outDir, "directory for <module>.v and <module>.json (default out/)");
+  sub->add_option("--selector", o->selector,
+                  "the first-true-pair selector: 'log' (a tree, depth ceil(log2(2n))) or 'linear' (a priority "
+                  "chain, depth n); default log")
+      ->check(CLI::IsMember({"linear", "log"}));
+  sub->add_flag("-O,--optimize", o->optimize,
+                "drop the pairs `gapps check` proves dead and the conjuncts (prio guards) it proves implied");
+  sub->callback([o, &exitCode] {
+    auto c = compileOrReport(o->common);
+    if (!c) {
+      exitCode = 1;
+      return;
+    }
+    EmitOptions eo;
+    eo.selector = o->selector == "linear" ? SelectorKind::Linear : SelectorKind::Log;
+    eo.toolVersion = kVersion;
+    // -O: the optimised program replaces the reduced one (optimize.h; equivalent by proof).
+    if (o->optimize) *c->program = optimizeProgram(*c->program, CheckOptions{});
+    EmitResult r = emitVerilog(*c->program, c->sources, eo);
+    if (!r.ok()) {
+      DiagEngine diags(c->sources);
+      for (auto& d : r.errors) diags.report(std::move(d));
+      std::cerr << diags.render();
+      std::cerr << "gapps: " << diags.errorCount() << " error" << (diags.errorCount() == 1 ? "" : "s")
+                << ", nothing written\n";
+      exitCode = 1;
+      return;
+    }
+    std::string dir = o->outDir.empty() ? "." : o->outDir;
+    std::string v = dir + "/" + r.moduleName + ".v", j = dir + "/" + r.moduleName + ".json";
+    std::string err = writeFilesAtomically({{v, r.verilog}, {j, r.manifest}});
+    if (!err.empty()) {
+      std::cerr << "gapps emit: " << err << "\n";
+      exitCode = 1;
+      return;
+    }
+    std::cout << fmt::format("wrote {} and {} ({} pairs, {} selector)\n", v, j, c->program->pairs.size(),
+                             o->selector);
+    exitCode = 0;
+  });
+}
+
+}  // namespace gapps::driver

@@ -1,0 +1,88 @@
+// `gapps testbench FILE [-o DIR] [--vectors N] [--seed S] [--selector linear|log]`:
+// a self-checking Verilog test bench with golden vectors from the reference
+// evaluator (sim/testbench.h), written next to the design it checks:
+// DIR/<module>.v and .json (as `gapps emit` writes them), DIR/<module>_tb.v and
+// DIR/<module>_vectors.hex, all or nothing (output.h).
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "../../sim/testbench.h"
+#include "../output.h"
+#include "../verilog.h"
+#include "../verilog_names.h"
+#include "commands.h"
+
+namespace gapps::driver {
+
+namespace {
+
+struct TestbenchCmdOptions {
+  CommonOptions common;
+  std::string outDir = "out";
+  std::string selector = "log";
+  uint64_t vectors = 1000;
+  uint64_t seed = 1;
+  uint64_t resetEvery = 250;
+};
+
+int runTestbench(const TestbenchCmdOptions& o) {
+  auto c = compileOrReport(o.common);
+  if (!c) return 1;
+  EmitOptions eo;
+  eo.selector = o.selector == "linear" ? SelectorKind::Linear : SelectorKind::Log;
+  eo.toolVersion = kVersion;
+  EmitResult r = emitVerilog(*c->program, c->sources, eo);
+  std::vector<Diagnostic> nameErrors;
+  VerilogNames names = assignVerilogNames(*c->program, c->sources, &nameErrors);
+  if (!r.ok()) {
+    DiagEngine diags(c->sources);
+    for (auto& d : r.errors) diags.report(std::move(d));
+    std::cerr << diags.render();
+    std::cerr << "gapps: " << diags.errorCount() << " error" << (diags.errorCount() == 1 ? "" : "s")
+              << ", nothing written\n";
+    return 1;
+  }
+  sim::TestbenchOptions to;
+  to.vectors = o.vectors;
+  to.seed = o.seed;
+  to.resetEvery = o.resetEvery;
+  to.toolVersion = kVersion;
+  to.selector = o.selector;
+  sim::Testbench tb = sim::generateTestbench(*c->program, names, to);
+  std::string dir = o.outDir.empty() ? "." : o.outDir;
+  std::string err = writeFilesAtomically({{dir + "/" + r.moduleName + ".v", r.verilog},
+                                          {dir + "/" + r.moduleName + ".json", r.manifest},
+                                          {dir + "/" + tb.tbFile, tb.tb},
+                                          {dir + "/" + tb.vectorFile, tb.hex}});
+  if (!err.empty()) {
+    std::cerr << "gapps testbench: " << err << "\n";
+    return 1;
+  }
+  std::cout << fmt::format("wrote {0}/{1}.v, {0}/{1}.json, {0}/{2} and {0}/{3} ({4} rows: {5} vectors and {6} "
+                           "reset cycles; {7} selector)\n",
+                           dir, r.moduleName, tb.tbFile, tb.vectorFile, tb.rows, o.vectors, tb.rows - o.vectors,
+                           o.selector);
+  std::cout << fmt::format("run it with: cd {} && iverilog -g2005 -o {} {} {}.v && vvp {}\n", dir, tb.module,
+                           tb.tbFile, r.moduleName, tb.module);
+  return 0;
+}
+
+}  // namespace
+
+void registerTestbench(CLI::App& app, int& exitCode) {
+  auto* o = new TestbenchCmdOptions;  // lives as long as the process
+  CLI::App* sub = app.add_subcommand(
+      "testbench", "write the design and a self-checking Verilog test bench with golden vectors from the evaluator");
+  addCommonOptions(sub, o->common);
+  sub->add_option("-o,--out-dir", o->outDir, "directory for the design, the bench and the vectors (default out/)");
+  sub->add_option("--vectors", o->vectors, "input vectors: corners first, then random (default 1000)")
+      ->check(CLI::Range(static_cast<uint64_t>(1), static_cast<uint64_t>(100000000)));
+  sub->add_option("--seed", o->seed, "seed of the random vectors (default 1)");
+  sub->add_option("--reset-every", o->resetEvery, "a reset cycle every R vectors; 0: only at the start (default 250)");
+  sub->add_option("--selector", o->selector, "the design's selector: log (default) or linear")
+      ->check(CLI::IsMember({"linear", "log"}));
+  sub->callback([o, &exitCode] { exitCode = runTestbench(*o); });
+}
+
+}  // namespace gapps::driver

@@ -1,0 +1,50 @@
+// Building (or finding in the cache) the Verilator model of one design with the
+// co-simulation harness linked in: what `gapps cosim` runs.
+//
+// A model is an executable built by
+//   verilator --cc --exe --build -O3 --x-assign fast --x-initial fast --noassert
+// from the design's Verilog, the wrapper, the glue and the configuration that
+// sim/glue.h generates, linked with the harness (library gapps_sim) and the
+// compiler library (the reference evaluator). Builds are cached by content: the
+// key hashes the Verilog, the generated sources, the harness and compiler
+// libraries' bytes, the Verilator version, every flag and the gapps version,
+// so an unchanged design starts at once and any change rebuilds. Tracing
+// (--trace) is part of the key, so waveform models are separate entries.
+//
+// Cache layout (DIR from --cache-dir, $GAPPS_CACHE_DIR, $XDG_CACHE_HOME/gapps/cosim
+// or ~/.cache/gapps/cosim):
+//   DIR/model-<key>/    harness (the executable), the sources, build.log
+//   DIR/runtime-<key>/  Verilator's runtime objects (verilated.o, ...), built by the
+//                       first model and linked by the later ones: they are the
+//                       bulk of a small model's compile time
+//   DIR/build-*         a build in progress, or a failed one kept for its log
+// Entries are published by rename(2), so concurrent runs never see a partial
+// entry and two runs building the same key both succeed. The least recently
+// used entries beyond kMaxModels are removed.
+#pragma once
+
+#include <string>
+
+namespace gapps::driver {
+
+struct ModelRequest {
+  std::string module;        // the design's top module (for messages)
+  std::string label;         // e.g. "log selector", for messages
+  std::string verilog;       // the design's text
+  std::string wrapperModule;
+  std::string wrapper, glue, config;  // sim/glue.h
+  bool trace = false;
+  bool givenVerilog = false;  // a user's file: Verilator warnings are not fatal
+  bool rebuild = false;       // ignore a cached entry
+  int jobs = 2;               // make -j
+  std::string cacheDir;       // empty: the default
+};
+
+// The cache directory to use: `requested` if given, else the default above.
+std::string cosimCacheDir(const std::string& requested);
+
+// Finds or builds the model; returns the harness executable's path, or "" with
+// *err set (the message names the build log). Progress goes to stderr.
+std::string ensureModel(const ModelRequest& r, std::string* err);
+
+}  // namespace gapps::driver

@@ -1,0 +1,59 @@
+// Emission into per-selector directories: see emit_both.h.
+#include "emit_both.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "../output.h"
+#include "commands.h"
+
+namespace gapps::driver {
+
+std::string portsFromManifest(const std::string& manifest, std::vector<HdlPort>& out, std::vector<bool>* isSigned) {
+  nlohmann::json j = nlohmann::json::parse(manifest, nullptr, false);
+  if (j.is_discarded() || !j.contains("ports") || !j["ports"].is_array()) return "the manifest has no port list";
+  out.clear();
+  if (isSigned) isSigned->clear();
+  for (const auto& p : j["ports"]) {
+    if (!p.contains("name") || !p.contains("direction") || !p.contains("width"))
+      return "a manifest port lacks its name, direction or width";
+    out.push_back({p["name"].get<std::string>(), p["width"].get<int>(), p["direction"].get<std::string>() == "input"});
+    if (isSigned) isSigned->push_back(p.value("signed", false));
+  }
+  return "";
+}
+
+bool emitInto(const Compilation& c, SelectorKind k, const std::string& dir, EmittedDesign& out) {
+  EmitOptions eo;
+  eo.selector = k;
+  eo.toolVersion = kVersion;
+  EmitResult r = emitVerilog(*c.program, c.sources, eo);
+  if (!r.ok()) {
+    DiagEngine diags(c.sources);
+    for (auto d : r.errors) diags.report(std::move(d));
+    std::cerr << diags.render();
+    std::cerr << "gapps: " << diags.errorCount() << " error" << (diags.errorCount() == 1 ? "" : "s")
+              << ", nothing written\n";
+    return false;
+  }
+  std::error_code ec;
+  std::string abs = std::filesystem::absolute(dir, ec).lexically_normal().string();
+  if (ec) abs = dir;
+  if (!abs.empty() && abs.back() == '/') abs.pop_back();
+  out.selector = selectorName(k);
+  out.dir = abs;
+  out.module = r.moduleName;
+  out.verilog = abs + "/" + r.moduleName + ".v";
+  std::string err = writeFilesAtomically({{out.verilog, r.verilog}, {abs + "/" + r.moduleName + ".json", r.manifest}});
+  if (err.empty()) err = portsFromManifest(r.manifest, out.ports);
+  if (!err.empty()) {
+    std::cerr << "gapps: " << err << "\n";
+    return false;
+  }
+  return true;
+}
+
+}  // namespace gapps::driver

@@ -1,0 +1,48 @@
+// Verilog names for a program's module, inputs and fields (LANGUAGE.md, "The
+// circuit": `-` becomes `_`; a name that collides or is a keyword is a compile
+// error with a suggestion).
+//
+// The Verilog backend (verilog.h) and the co-simulation harness both name ports
+// through assignVerilogNames, so they cannot disagree. The mapping of symbol
+// characters and the names reserved for generated wires are documented in
+// verilog_names.cpp.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "program.h"
+#include "source.h"
+
+namespace gapps {
+
+struct VerilogNames {
+  std::string module;               // the registered top module
+  std::string core;                 // module + "_core": the combinational core
+  std::vector<std::string> inputs;  // per input, in declaration order
+  std::vector<std::string> fields;  // per field, in declaration order
+};
+
+// The Verilog spelling of one gapps symbol: letters, digits and `_` stay, `-`
+// and `.` become `_`, the other symbol characters become `_` plus a mnemonic
+// (`ready?` -> `ready_p`, `a+b` -> `a_plus_b`). Never fails; the result may still
+// be illegal (a leading digit) or a keyword: assignVerilogNames checks that.
+std::string legalizeIdentifier(const std::string& symbol);
+
+// "Verilog-2005" or "SystemVerilog" when `id` is a keyword of IEEE 1364-2005 or
+// IEEE 1800-2017 (Verilator reads .v files as SystemVerilog, so both count),
+// nullptr otherwise.
+const char* keywordStandard(const std::string& id);
+
+// Why `id` is reserved for a port or wire the backend generates, or nullptr.
+// `isField`: a field name is also reserved where it would complete a generated
+// pair wire name (`cond`: p<k>_cond).
+const char* reservedFor(const std::string& id, bool isField);
+
+// Names every port of the program's circuit. Each problem (illegal, keyword,
+// reserved, two names mapping to one) is appended to *errors as an error at the
+// declaration, with a suggested source name; the names are meaningful only when
+// no error was added. Cost: O(total name length) with one hash set.
+VerilogNames assignVerilogNames(const Program& p, const SourceManager& sm, std::vector<Diagnostic>* errors);
+
+}  // namespace gapps

@@ -1,0 +1,566 @@
+// The co-simulation harness: a Verilated model of an emitted circuit driven
+// cycle by cycle against the reference evaluator (compiler/eval.h).
+//
+// It is linked into every model `gapps cosim` builds (the glue's main() calls
+// harnessMain) and compiles the .gapps file itself, so the expected values come
+// from the evaluator in this process, never from a file. Command line:
+//
+//   HARNESS FILE [--max-depth D --max-pairs P --strict]   compile options, as gapps
+//           [--vectors N] [--seed S] [--vcd F] [--show K]
+//           [--reset-every R] [--only model|evaluator] [--threads T] [--no-progress]
+//
+// Each cycle c drives one vector v_c (or, on a reset cycle, rst = 1 with random
+// inputs) and checks twice:
+//   1. inputs and rst set, clk low, eval: the outputs must still be the previous
+//      cycle's expected values. A combinational path to an output, an
+//      asynchronous reset or zero latency shows up here;
+//   2. clk high, eval: the outputs must be f(v_c), the evaluator's result (on a
+//      reset cycle: every field its default and error 0). A latency of two
+//      clocks, or any wrong value, shows up here.
+// Together: outputs are registered and each result appears exactly one clock
+// after its inputs; outputs hold their defaults while rst is high. Reset cycles
+// come twice at the start (the state before the first reset is not checked)
+// and then once every R vectors (default 1,000).
+//
+// The vectors and the evaluator's results are computed in batches, by T - 1
+// worker threads and the main thread (--threads, default 1); the main thread
+// alone clocks the model and compares, in order, so the output does not depend
+// on T. The evaluator is the slower side of the loop by far (bench/results.md).
+//
+// `--only model` and `--only evaluator` run one side of the same loop alone, for
+// the benchmark (bench/cosim.bench.sh): the vectors are generated in all three
+// modes, so the ratios compare like with like.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
+#include "compile.h"
+#include "eval.h"
+#include "hash.h"
+#include "model.h"
+#include "vectors.h"
+#include "verilog.h"
+#include "verilog_names.h"
+
+namespace gapps::sim {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string file;
+  int maxDepth = 256;
+  size_t maxPairs = 1000000;
+  bool strict = false;
+  uint64_t vectors = 100000;
+  uint64_t seed = 1;
+  std::string vcd;
+  int show = 5;
+  uint64_t resetEvery = 1000;
+  std::string only;
+  bool noProgress = false;
+  int threads = 1;
+};
+
+// The outputs of one cycle as raw bits: fields, then error.
+using Outputs = std::vector<uint64_t>;
+
+// Vectors per batch: large enough that handing a batch between threads costs
+// nothing next to evaluating it, small enough that a short run still spreads.
+constexpr uint64_t kBatch = 1024;
+
+struct Batch {
+  uint64_t first = 0, count = 0;
+  std::vector<i128> inputs;  // count x inputs
+  Outputs exp;               // count x (fields + 1): the evaluator's outputs as raw bits
+};
+
+// Batches of vectors computed ahead of the thread that consumes them, in a ring
+// of slots. Batch c may be filled once batch c - slots has been released, so
+// the memory stays bounded; the consumer (acquire) fills batches itself while
+// it waits, so with one thread everything happens inline and with T threads
+// the T - 1 workers and the consumer share the evaluator's work. Each thread
+// has its own Evaluator (its node values are its own; the Program is only read).
+class BatchPool {
+public:
+  using Fill = std::function<void(uint64_t, Batch&, Evaluator&)>;
+
+  BatchPool(const Program& p, int threads, uint64_t batches, Fill fill)
+      : batches_(batches), fill_(std::move(fill)), slots_(static_cast<size_t>(2 * std::max(threads, 1))),
+        ev_(p) {
+    for (int t = 1; t < threads; ++t)
+      workers_.emplace_back([this, &p] {
+        Evaluator ev(p);
+        std::unique_lock<std::mutex> lock(m_);
+        for (;;) {
+          cv_.wait(lock, [this] { return stop_ || claimable(); });
+          if (stop_ || next_ >= batches_) return;
+          fillOne(lock, ev);
+        }
+      });
+  }
+
+  ~BatchPool() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    for (auto& w : workers_) w.join();
+  }
+
+  const Batch& acquire(uint64_t b) {
+    std::unique_lock<std::mutex> lock(m_);
+    for (;;) {
+      Slot& s = slots_[b % slots_.size()];
+      if (s.ready == b) return s.batch;
+      if (claimable())
+        fillOne(lock, ev_);
+      else
+        cv_.wait(lock);
+    }
+  }
+
+  void release(uint64_t b) {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      released_ = b + 1;
+    }
+    cv_.notify_all();
+  }
+
+private:
+  struct Slot {
+    Batch batch;
+    uint64_t ready = ~uint64_t{0};  // the batch the slot holds, once filled
+  };
+
+  bool claimable() const { return next_ < batches_ && next_ < released_ + slots_.size(); }
+
+  // Claims the next batch and fills it with the lock released.
+  void fillOne(std::unique_lock<std::mutex>& lock, Evaluator& ev) {
+    uint64_t c = next_++;
+    Slot& s = slots_[c % slots_.size()];
+    lock.unlock();
+    fill_(c, s.batch, ev);
+    lock.lock();
+    s.ready = c;
+    cv_.notify_all();
+  }
+
+  const uint64_t batches_;
+  Fill fill_;
+  std::vector<Slot> slots_;
+  Evaluator ev_;  // the consumer's
+  std::mutex m_;
+  std::condition_variable cv_;
+  uint64_t next_ = 0, released_ = 0;
+  bool stop_ = false;
+  std::vector<std::thread> workers_;
+};
+
+class Harness {
+public:
+  Harness(const Options& o, const ModelInfo& info, const Program& p, const SourceManager& sm)
+      : o_(o), info_(info), p_(p), sm_(sm), ev_(p), nf_(p.fields().size()) {
+    for (size_t f = 0; f < nf_; ++f) {
+      const TypeSpec& t = p.fields()[f].type;
+      width_.push_back(fieldPortWidth(p, f));
+      signed_.push_back(t.kind == VType::Int && t.isSigned);
+    }
+    defaults_.assign(nf_ + 1, 0);
+    for (size_t f = 0; f < nf_; ++f)
+      if (p.fields()[f].type.kind != VType::Str) defaults_[f] = rawBits(p.fields()[f].dflt, width_[f]);
+    label_ = fmt::format("cosim {} ({})", info.module, info.selector);
+  }
+
+  int run(Model& m) {
+    if (!o_.vcd.empty()) {
+      std::string err;
+      if (!m.openTrace(o_.vcd, &err)) {
+        std::cerr << "gapps cosim: " << err << "\n";
+        return 2;
+      }
+    }
+    const VectorSource src(p_.inputs(), o_.seed, o_.vectors);
+    const bool useModel = o_.only != "evaluator", useEval = o_.only != "model";
+    const size_t ni = p_.inputs().size(), no = nf_ + 1;
+    std::vector<i128> in(ni);
+    std::vector<uint64_t> raw(ni);
+    Outputs exp(no), held(no), act(no);
+    bool prevValid = false;
+    uint64_t done = 0, cycle = 0, resets = 0, checksum = 0;
+    const uint64_t startResets = 2;
+
+    // Vectors and their expected outputs are computed a batch at a time, by
+    // the worker threads and by this one (BatchPool); this thread alone drives
+    // the model and compares, in vector order, so the run is the same whatever
+    // the thread count.
+    auto fill = [&](uint64_t b, Batch& bt, Evaluator& ev) {
+      bt.first = b * kBatch;
+      bt.count = std::min<uint64_t>(kBatch, o_.vectors - bt.first);
+      bt.inputs.resize(bt.count * ni);
+      bt.exp.resize(bt.count * no);
+      std::vector<i128> v;
+      Outputs e(no);
+      for (uint64_t j = 0; j < bt.count; ++j) {
+        src.at(bt.first + j, v);
+        std::copy(v.begin(), v.end(), bt.inputs.begin() + static_cast<std::ptrdiff_t>(j * ni));
+        if (useEval) {
+          encode(ev.run(v), e);
+          std::copy(e.begin(), e.end(), bt.exp.begin() + static_cast<std::ptrdiff_t>(j * no));
+        }
+      }
+    };
+    const uint64_t batches = (o_.vectors + kBatch - 1) / kBatch;
+    BatchPool pool(p_, o_.threads, batches, fill);
+
+    auto t0 = Clock::now(), lastReport = t0;
+    bool reported = false;
+    // One clock cycle: inputs `in`, expected outputs `exp`.
+    auto step = [&](bool reset) {
+      if (useModel) {
+        for (size_t i = 0; i < ni; ++i) raw[i] = rawBits(in[i], info_.inputs[i].width);
+        m.setInputs(raw.data());
+        m.setClockReset(false, reset);
+        m.eval();
+        m.dumpTrace(2 * cycle);
+        if (useEval && prevValid) {
+          // The outputs must not have moved since the last edge (compared with
+          // what they were then, so that a wrong value is not reported twice).
+          m.readOutputs(act.data());
+          if (!same(act, held)) {
+            reportUnheld(in, reset, held, act, done, cycle);
+            counted_ = cycle;
+          }
+        }
+        m.setClockReset(true, reset);
+        m.eval();
+        m.dumpTrace(2 * cycle + 1);
+        m.readOutputs(act.data());
+        if (useEval) {
+          if (!same(act, exp))
+            report(m, reset ? "after the clock edge, in reset" : "after the clock edge", in, reset, exp, act, done,
+                   cycle);
+          held = act;
+        } else {
+          for (uint64_t v : act) checksum = checksum * 31 + v;
+        }
+      } else {
+        for (uint64_t v : exp) checksum = checksum * 31 + v;
+      }
+      prevValid = true;
+      ++cycle;
+    };
+
+    for (uint64_t b = 0; b < batches; ++b) {
+      const Batch& bt = pool.acquire(b);
+      for (uint64_t j = 0; j < bt.count; ++j) {
+        while (cycle < startResets || (o_.resetEvery && done > 0 && done % o_.resetEvery == 0 && lastResetAt_ != done)) {
+          if (cycle >= startResets) lastResetAt_ = done;
+          src.sideAt(resets++, in);
+          exp = defaults_;
+          step(true);
+        }
+        std::copy(bt.inputs.begin() + static_cast<std::ptrdiff_t>(j * ni),
+                  bt.inputs.begin() + static_cast<std::ptrdiff_t>((j + 1) * ni), in.begin());
+        if (useEval)
+          std::copy(bt.exp.begin() + static_cast<std::ptrdiff_t>(j * no),
+                    bt.exp.begin() + static_cast<std::ptrdiff_t>((j + 1) * no), exp.begin());
+        step(false);
+        ++done;
+      }
+      pool.release(b);
+      if (!o_.noProgress) {
+        auto now = Clock::now();
+        if (now - lastReport >= std::chrono::seconds(2)) {
+          lastReport = now;
+          progress(done, now - t0);
+          reported = true;
+        }
+      }
+    }
+    double secs = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (reported && isatty(2)) std::cerr << "\n";
+    m.closeTrace();
+    double rate = secs > 0 ? static_cast<double>(done) / secs : 0;
+    std::string threads = o_.threads > 1 ? fmt::format(", {} threads", o_.threads) : "";
+    if (!useModel || !useEval) {
+      std::cout << fmt::format("{} alone: {} vectors in {:.3f} s, {:.0f} vectors/s{} (checksum {:x})\n",
+                               useModel ? "model" : "evaluator", done, secs, rate, threads, checksum);
+      return 0;
+    }
+    std::cout << fmt::format("{}: {} vectors, {} mismatches\n", label_, done, mismatches_);
+    std::cout << fmt::format(
+        "  {}; {} reset cycles; every output and error checked before and after each clock edge; {:.3f} s, "
+        "{:.0f} vectors/s{}\n",
+        src.describe(), resets, secs, rate, threads);
+    if (mismatches_ > static_cast<uint64_t>(o_.show) && o_.show > 0)
+      std::cout << fmt::format("  (the first {} mismatches are shown)\n", o_.show);
+    return mismatches_ ? 1 : 0;
+  }
+
+private:
+  void encode(const EvalResult& r, Outputs& out) const {
+    for (size_t f = 0; f < nf_; ++f) out[f] = rawBits(r.fields[f], width_[f]);
+    out[nf_] = r.error ? 1 : 0;
+  }
+
+  bool same(const Outputs& a, const Outputs& b) const {
+    for (size_t f = 0; f < nf_; ++f)
+      if (rawBits(static_cast<i128>(a[f]), width_[f]) != b[f]) return false;
+    return (a[nf_] & 1) == b[nf_];
+  }
+
+  std::string formatInputs(const std::vector<i128>& in) const {
+    std::string s;
+    for (size_t i = 0; i < in.size(); ++i) {
+      const InputDecl& d = p_.inputs()[i];
+      s += fmt::format("{}{}={}", i ? " " : "", d.name,
+                       d.type.kind == VType::Bool ? (in[i] ? "true" : "false") : toString(in[i]));
+    }
+    return s.empty() ? "(no inputs)" : s;
+  }
+
+  std::string formatOutputs(const Outputs& o) const {
+    std::string s;
+    for (size_t f = 0; f < nf_; ++f) {
+      const FieldDecl& fd = p_.fields()[f];
+      i128 v = fromRaw(o[f], width_[f], signed_[f]);
+      std::string text;
+      if (fd.type.kind == VType::Str && (v < 0 || static_cast<size_t>(v) >= p_.stringTables[f].size()))
+        text = fmt::format("<index {} outside the table>", toString(v));
+      else
+        text = ev_.format(f, v);
+      s += fmt::format("{}={} ", fd.name, text);
+    }
+    return s + "error=" + ((o[nf_] & 1) ? "true" : "false");
+  }
+
+  std::string pairText(int k) const {
+    const Pair& pr = p_.pairs[static_cast<size_t>(k)];
+    return fmt::format("pair {}, {} at {}", k, pr.origin.goal, sm_.format(pr.origin.formLoc));
+  }
+
+  // The pairs whose action (as the evaluator computes it for the vector last
+  // run) equals the outputs `o`; up to three, as text.
+  std::string actionsMatching(const Outputs& o) {
+    if (o[nf_] & 1) return "";
+    std::vector<int> hits;
+    size_t total = 0;
+    Outputs a(nf_ + 1, 0);
+    for (size_t k = 0; k < p_.pairs.size(); ++k) {
+      const Pair& pr = p_.pairs[k];
+      for (size_t f = 0; f < nf_; ++f) {
+        NodeId n = pr.action[f];
+        if (n == kNoNode) {
+          a[f] = defaults_[f];
+          continue;
+        }
+        i128 v = ev_.value(n);
+        const TypeSpec& t = p_.fields()[f].type;
+        if (t.kind == VType::Int) v = wrapTo(v, t.width, t.isSigned);
+        else if (t.kind == VType::Str) v = p_.stringIndex(f, p_.dag.stringOf(v));
+        a[f] = rawBits(v, width_[f]);
+      }
+      if (same(o, a)) {
+        ++total;
+        if (hits.size() < 3) hits.push_back(static_cast<int>(k));
+      }
+    }
+    if (hits.empty()) return "; the outputs are no pair's action";
+    std::string s = hits.size() == 1 && total == 1 ? "; the outputs are the action of pair " : "; the outputs are the action of pairs ";
+    for (size_t i = 0; i < hits.size(); ++i) s += (i ? ", " : "") + std::to_string(hits[i]);
+    if (total > hits.size()) s += fmt::format(" (and {} more)", total - hits.size());
+    return s;
+  }
+
+  std::string differing(const Outputs& a, const Outputs& b) const {
+    std::string d;
+    for (size_t f = 0; f < nf_; ++f)
+      if (rawBits(static_cast<i128>(a[f]), width_[f]) != rawBits(static_cast<i128>(b[f]), width_[f]))
+        d += (d.empty() ? "" : ", ") + p_.fields()[f].name;
+    if ((a[nf_] & 1) != (b[nf_] & 1)) d += (d.empty() ? "" : ", ") + std::string("error");
+    return d;
+  }
+
+  // The outputs moved while clk stayed low.
+  void reportUnheld(const std::vector<i128>& in, bool reset, const Outputs& held, const Outputs& now, uint64_t vector,
+                    uint64_t cycle) {
+    ++mismatches_;
+    if (mismatches_ > static_cast<uint64_t>(o_.show)) return;
+    std::string out;
+    out += fmt::format(
+        "mismatch {}: cycle {} ({}), before the clock edge: the outputs changed without a clock edge (they "
+        "must be registered: one clock of latency, synchronous reset)\n",
+        mismatches_, cycle, reset ? std::string("a reset cycle") : fmt::format("vector {}", vector));
+    out += fmt::format("  inputs    {}{} (just applied, clk low)\n", reset ? "rst=1 " : "", formatInputs(in));
+    out += fmt::format("  held      {}\n", formatOutputs(held));
+    out += fmt::format("  now       {}\n", formatOutputs(now));
+    out += fmt::format("  differ    {}\n", differing(held, now));
+    std::cout << out;
+  }
+
+  void report(Model& m, const char* when, const std::vector<i128>& in, bool reset, const Outputs& exp,
+              const Outputs& act, uint64_t vector, uint64_t cycle) {
+    // One count per cycle, even when both checks of the cycle fail.
+    if (counted_ == cycle) return;
+    ++mismatches_;
+    if (mismatches_ > static_cast<uint64_t>(o_.show)) return;
+    std::string out;
+    out += fmt::format("mismatch {}: cycle {} ({}), {}\n", mismatches_, cycle,
+                       reset ? std::string("a reset cycle") : fmt::format("vector {}", vector), when);
+    out += fmt::format("  inputs    {}{}\n", reset ? "rst=1 " : "", formatInputs(in));
+    // The evaluator's node values for `in`, for the pair and action texts.
+    int expPair = -1;
+    if (!reset) expPair = ev_.run(in).pair;
+    out += fmt::format("  expected  {}\n", formatOutputs(exp));
+    if (reset)
+      out += "            the defaults, in reset\n";
+    else
+      out += fmt::format("            {}\n", expPair < 0 ? std::string("no pair applies: error") : pairText(expPair));
+    out += fmt::format("  actual    {}\n", formatOutputs(act));
+    int c = m.firstTrueCondition();
+    std::string chosen = c == -2   ? "the circuit's pair conditions are not visible"
+                         : c == -1 ? "no pair condition is true in the circuit"
+                                   : fmt::format("the first true condition in the circuit is p{}_cond", c);
+    out += fmt::format("            {}{}\n", chosen, reset ? "" : actionsMatching(act));
+    out += fmt::format("  differ    {}\n", differing(exp, act));
+    std::cout << out;
+  }
+
+  void progress(uint64_t done, Clock::duration elapsed) const {
+    double secs = std::chrono::duration<double>(elapsed).count();
+    std::string line = fmt::format("{}: {}% ({}/{} vectors), {} mismatches, {:.0f} vectors/s", label_,
+                                   done * 100 / std::max<uint64_t>(o_.vectors, 1), done, o_.vectors, mismatches_,
+                                   secs > 0 ? static_cast<double>(done) / secs : 0);
+    if (isatty(2))
+      std::cerr << "\r" << line << std::flush;
+    else
+      std::cerr << line << "\n";
+  }
+
+  const Options& o_;
+  const ModelInfo& info_;
+  const Program& p_;
+  const SourceManager& sm_;
+  Evaluator ev_;
+  const size_t nf_;
+  std::vector<int> width_;
+  std::vector<bool> signed_;
+  Outputs defaults_;
+  std::string label_;
+  uint64_t mismatches_ = 0;
+  uint64_t counted_ = ~uint64_t{0};
+  uint64_t lastResetAt_ = ~uint64_t{0};
+};
+
+// The model must have been built for this program: same ports, same widths,
+// and, for emitted Verilog, the very text emitVerilog gives now.
+std::string checkModel(const ModelInfo& info, const Program& p, const SourceManager& sm) {
+  std::vector<Diagnostic> errs;
+  VerilogNames names = assignVerilogNames(p, sm, &errs);
+  if (!errs.empty()) return "the program's names cannot be Verilog names (see `gapps emit`)";
+  if (names.module != info.module)
+    return fmt::format("the model is of module '{}', the program's is '{}'", info.module, names.module);
+  auto ports = [](const char* what, int count, const PortInfo* got, const std::vector<std::string>& names,
+                  const std::vector<int>& widths, const std::vector<bool>& sgn) -> std::string {
+    if (static_cast<size_t>(count) != names.size())
+      return fmt::format("the model has {} {}, the program {}", count, what, names.size());
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] != got[i].name || widths[i] != got[i].width || sgn[i] != got[i].isSigned)
+        return fmt::format("{} {} differ: the model's is '{}' ({} bits), the program's '{}' ({} bits)", what, i,
+                           got[i].name, got[i].width, names[i], widths[i]);
+    return "";
+  };
+  std::vector<int> w;
+  std::vector<bool> s;
+  for (const InputDecl& in : p.inputs()) {
+    w.push_back(in.type.kind == VType::Bool ? 1 : in.type.width);
+    s.push_back(in.type.kind == VType::Int && in.type.isSigned);
+  }
+  std::string e = ports("inputs", info.inputCount, info.inputs, names.inputs, w, s);
+  if (!e.empty()) return e;
+  w.clear();
+  s.clear();
+  for (size_t f = 0; f < p.fields().size(); ++f) {
+    w.push_back(fieldPortWidth(p, f));
+    s.push_back(p.fields()[f].type.kind == VType::Int && p.fields()[f].type.isSigned);
+  }
+  e = ports("fields", info.fieldCount, info.fields, names.fields, w, s);
+  if (!e.empty()) return e;
+  if (static_cast<size_t>(info.pairCount) != p.pairs.size())
+    return fmt::format("the model has {} pairs, the program {}", info.pairCount, p.pairs.size());
+  if (info.emitted) {
+    EmitOptions eo;
+    eo.selector = std::string(info.selector) == "linear" ? SelectorKind::Linear : SelectorKind::Log;
+    eo.toolVersion = info.toolVersion;
+    EmitResult r = emitVerilog(p, sm, eo);
+    if (!r.ok() || hashText(r.verilog) != info.verilogHash)
+      return "the model was built from other Verilog than the program emits now (a stale model)";
+  }
+  return "";
+}
+
+}  // namespace
+
+int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make) {
+  Options o;
+  CLI::App app{fmt::format("gapps co-simulation harness for '{}' ({}): the Verilated circuit against the "
+                           "reference evaluator; run by `gapps cosim`",
+                           info.module, info.selector)};
+  app.add_option("FILE", o.file, "the .gapps program the model was built from")->required();
+  app.add_option("--max-depth", o.maxDepth, "as for gapps (default 256)");
+  app.add_option("--max-pairs", o.maxPairs, "as for gapps (default 1000000)");
+  app.add_flag("--strict", o.strict, "as for gapps");
+  app.add_option("--vectors", o.vectors, "input vectors to drive (default 100000)");
+  app.add_option("--seed", o.seed, "seed of the random vectors (default 1)");
+  app.add_option("--vcd", o.vcd, "write a waveform (models built with --trace)");
+  app.add_option("--show", o.show, "mismatches to print in full (default 5)")->check(CLI::NonNegativeNumber);
+  app.add_option("--reset-every", o.resetEvery, "a reset cycle every R vectors; 0: only at the start (default 1000)");
+  app.add_option("--only", o.only, "run one side alone and report its speed: model or evaluator")
+      ->check(CLI::IsMember({"model", "evaluator"}));
+  app.add_flag("--no-progress", o.noProgress, "no progress lines on stderr");
+  app.add_option("--threads", o.threads, "threads computing vectors and expected values (default 1)")
+      ->check(CLI::Range(1, 64));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+  CompileOptions co;
+  co.reduce.maxDepth = o.maxDepth;
+  co.reduce.maxPairs = o.maxPairs;
+  co.strict = o.strict;
+  auto c = compileFile(o.file, co);
+  if (!c->ok()) {
+    std::cerr << c->diags.render();
+    return 1;
+  }
+  std::string err = checkModel(info, *c->program, c->sources);
+  if (!err.empty()) {
+    std::cerr << fmt::format("gapps cosim: error: {}: {}\n", o.file, err);
+    return 1;
+  }
+  if (!o.vcd.empty() && !info.trace) {
+    std::cerr << "gapps cosim: error: --vcd needs a model built with tracing\n";
+    return 2;
+  }
+  std::unique_ptr<Model> m = make();
+  Harness h(o, info, *c->program, c->sources);
+  return h.run(*m);
+}
+
+}  // namespace gapps::sim

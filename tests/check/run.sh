@@ -1,0 +1,94 @@
+#!/usr/bin/env bash
+# The `gapps check` command line: its report lines, exit codes (0 clean or not
+# strict, 1 a finding under --strict or a compile error, 2 bad usage), the time
+# budget, and -O (here and on reduce/emit). Usage: run.sh path/to/gapps
+set -u
+GAPPS=$(realpath "${1:?usage: run.sh path/to/gapps}")
+cd "$(dirname "$0")/../.." || exit 2
+T=tests/check
+fails=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# expect CODE "TEXT..." -- CMD...: CMD exits with CODE and its stdout has each TEXT.
+expect() {
+  local code=$1
+  shift
+  local wants=()
+  while [ "$1" != "--" ]; do
+    wants+=("$1")
+    shift
+  done
+  shift
+  "$@" >"$tmp/out" 2>"$tmp/err"
+  local rc=$?
+  if [ "$rc" != "$code" ]; then
+    echo "FAIL: '$*' exited $rc, expected $code"
+    cat "$tmp/out" "$tmp/err"
+    fails=$((fails + 1))
+    return
+  fi
+  for w in "${wants[@]}"; do
+    if ! grep -qF -- "$w" "$tmp/out"; then
+      echo "FAIL: '$*': no line with: $w"
+      cat "$tmp/out"
+      fails=$((fails + 1))
+    fi
+  done
+}
+
+# Full coverage: clean, also under --strict.
+expect 0 "note: complete: some condition holds for every input" "complete: 0 dead pairs, 0 empty goals, 0 unknown" \
+  -- "$GAPPS" check --strict $T/full.gapps
+
+# A known gap: a counterexample, replayed; exit 1 only under --strict.
+expect 0 "$T/gap.gapps:19:1: warning: incomplete" "(the evaluator agrees)" "incomplete: 0 dead pairs" \
+  -- "$GAPPS" check $T/gap.gapps
+expect 1 "incomplete" -- "$GAPPS" check --strict $T/gap.gapps
+
+# Dead pairs and empty goals, each at its place.
+expect 1 \
+  "$T/dead.gapps:27:23: warning: pair [1] can never be chosen: every input that satisfies its condition satisfies that of [0]" \
+  "$T/dead.gapps:28:63: warning: pair [2] can never be chosen: its condition is unsatisfiable" \
+  "$T/dead.gapps:32:7: warning: pair [4] can never be chosen: every input that satisfies its condition satisfies one of [0], [3]" \
+  "$T/dead.gapps:30:7: warning: the goal '(ach (lights-off))' reduced to nothing: no rule matches it" \
+  "$T/dead.gapps:31:7: warning: the goal '(ach conflicted)' reduced to nothing: its rules gave no pair" \
+  "complete: 3 dead pairs, 2 empty goals, 0 unknown" \
+  -- "$GAPPS" check --strict $T/dead.gapps
+expect 0 "3 dead pairs" -- "$GAPPS" check $T/dead.gapps
+
+# The examples: block_pushing's repeated levels are dead; navigation is clean.
+expect 0 "rules/block_pushing.gapps:105:3: warning: pair [8] can never be chosen: pair [0] has the same condition" \
+  "complete: 13 dead pairs" -- "$GAPPS" check rules/block_pushing.gapps
+expect 0 "complete: 0 dead pairs, 0 empty goals, 0 unknown" -- "$GAPPS" check --strict rules/navigation.gapps
+
+# The time budget: a factoring problem degrades to unknown, quickly.
+start=$(date +%s)
+expect 0 "warning: pair [0]: unknown whether it can be chosen" "1 unknown" \
+  -- "$GAPPS" check --timeout-ms 200 $T/hard.gapps
+expect 1 "1 unknown" -- "$GAPPS" check --strict --timeout-ms 200 $T/hard.gapps
+if [ $(($(date +%s) - start)) -gt 30 ]; then
+  echo "FAIL: the time budget was not kept"
+  fails=$((fails + 1))
+fi
+
+# -O: what it drops, and the proof that nothing changed.
+expect 0 "-O: pair [8] dropped: it can never be chosen" "-O: 13 of 22 pairs dropped, 16 conjuncts dropped" \
+  "-O: the optimised program is equivalent (proved for every input)" -- "$GAPPS" check -O rules/block_pushing.gapps
+expect 0 "[4] true -> vx=" "5 pairs" -- "$GAPPS" reduce -O rules/velocity_merge.gapps
+expect 0 "9 pairs" -- "$GAPPS" reduce -O rules/block_pushing.gapps
+if "$GAPPS" emit --help 2>/dev/null | grep -q -- "-O"; then
+  expect 0 "(9 pairs" -- "$GAPPS" emit -O -o "$tmp/emit" rules/block_pushing.gapps
+fi
+
+# Usage and compile errors.
+expect 0 "--timeout-ms" "--strict" -- "$GAPPS" check --help
+expect 2 -- "$GAPPS" check --timeout-ms nope $T/full.gapps
+expect 2 -- "$GAPPS" check
+expect 1 -- "$GAPPS" check $T/no-such-file.gapps
+
+if [ "$fails" -ne 0 ]; then
+  echo "$fails check CLI test(s) failed"
+  exit 1
+fi
+echo "check CLI tests passed"

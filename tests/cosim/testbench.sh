@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# `gapps testbench` under Icarus Verilog, a simulator independent of Verilator:
+# the self-checking bench passes for every example in rules/ with both
+# selectors, and fails (with the mismatch printed) on a corrupted design.
+# Usage: tests/cosim/testbench.sh GAPPS
+source "$(dirname "$0")/lib.sh"
+gapps=$1
+need iverilog
+need vvp
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# run_tb DIR MODULE: compiles and runs DIR/MODULE_tb.v with DIR/MODULE.v; output in DIR/run.log.
+run_tb() {
+  local dir=$1 m=$2
+  (cd "$dir" && iverilog -g2005 -o "${m}_tb.vvp" "${m}_tb.v" "$m.v" && vvp -n "${m}_tb.vvp") >"$dir/run.log" 2>&1
+}
+
+n=2000
+for f in "$root"/rules/*.gapps; do
+  name=$(basename "$f" .gapps)
+  for sel in linear log; do
+    dir="$tmp/$name-$sel"
+    if ! "$gapps" testbench "$f" -o "$dir" --vectors $n --selector $sel >/dev/null 2>"$tmp/err"; then
+      fail "$name ($sel): gapps testbench failed: $(cat "$tmp/err")"
+      continue
+    fi
+    m=$(ls "$dir" | sed -n 's/_tb\.v$//p')
+    run_tb "$dir" "$m" || true
+    if ! grep -qx "$n vectors, 0 mismatches" "$dir/run.log" || ! grep -qx "PASS" "$dir/run.log"; then
+      fail "$name ($sel): the Icarus test bench did not pass:"
+      head -40 "$dir/run.log" >&2
+    fi
+  done
+done
+
+# The bench can fail: diff_drive with pairs 0 and 1 (different wheel speeds) swapped.
+dir="$tmp/diff_drive-log"
+v="$dir/diff_drive.v"
+c0=$(sed -n 's/^ *wire p0_cond = \(.*\);.*/\1/p' "$v")
+c1=$(sed -n 's/^ *wire p1_cond = \(.*\);.*/\1/p' "$v")
+if [ -z "$c0" ] || [ -z "$c1" ] || [ "$c0" = "$c1" ]; then
+  fail "cannot find the condition wires of pairs 0 and 1 in $v"
+else
+  sed -i "s/^\( *wire p0_cond = \).*;/\1$c1;/; s/^\( *wire p1_cond = \).*;/\1$c0;/" "$v"
+  run_tb "$dir" diff_drive || true
+  if ! grep -qx "FAIL" "$dir/run.log" || ! grep -qE "^$n vectors, [1-9][0-9]* mismatches$" "$dir/run.log"; then
+    fail "the test bench passed a corrupted design:"
+    tail -20 "$dir/run.log" >&2
+  elif ! grep -q "the first true condition in the circuit" "$dir/run.log"; then
+    fail "the test bench's mismatch report lacks the circuit's pair"
+    head -20 "$dir/run.log" >&2
+  fi
+fi
+finish
