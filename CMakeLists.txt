@@ -75,6 +75,7 @@ target_compile_definitions(gapps_tests PRIVATE GAPPS_SOURCE_DIR="${CMAKE_SOURCE_
 include(GoogleTest)
 gtest_discover_tests(gapps_tests DISCOVERY_TIMEOUT 60)
 
+add_test(NAME hdl_selectors COMMAND ${CMAKE_SOURCE_DIR}/tests/hdl/check_selectors.sh)
 add_test(NAME golden COMMAND ${CMAKE_SOURCE_DIR}/tests/golden/run.sh $<TARGET_FILE:gapps>)
 add_test(NAME cli COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/run.sh $<TARGET_FILE:gapps>)
 # Co-simulation (tests/cosim): Verilator against the evaluator, Icarus test benches. Built

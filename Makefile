@@ -27,11 +27,16 @@ test: build
 	$(MAKE) test-asan
 	$(MAKE) test-fuzz
 
-# The whole suite again under AddressSanitizer and UndefinedBehaviorSanitizer.
+# The suite again under AddressSanitizer and UndefinedBehaviorSanitizer: every
+# test of the compiler's own code. The tests whose work is Verilator, yosys,
+# nextpnr or Icarus building and running circuits (ASAN_SKIP) run once, in the
+# Release suite above: under ASan they would only re-check those tools, at
+# several times the cost.
+ASAN_SKIP ?= cosim_|synth_|verilog_lint|VerilogSim|hdl_selectors
 test-asan: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DGAPPS_SANITIZE=ON >/dev/null
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
-	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS)
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS) -E '$(ASAN_SKIP)'
 
 # libFuzzer over compileText (clang, ASan+UBSan): `make fuzz FUZZ_SECONDS=N` keeps its
 # corpus in $(FUZZ_BUILD)/corpus; `make test-fuzz` runs 60 s from the seeds only.
