@@ -10,6 +10,7 @@ pkgs=(
   clang libclang-rt-14-dev              # libFuzzer and sanitizers
   verilator iverilog yosys              # co-simulation, lint, synthesis
   nextpnr-ice40 fpga-icestorm           # iCE40 place and route, bitstream
+  python3                               # bench/selector report and plot, JSON checks in tests/synth
   valgrind                              # instruction counts in benchmarks
 )
 missing=()
