@@ -20,13 +20,15 @@ struct CheckCmdOptions {
 }  // namespace
 
 void registerCheck(CLI::App& app, int& exitCode) {
-  auto* o = new CheckCmdOptions;  // lives as long as the process
+  // Shared with the callback, which the App owns: freed when the App is.
+  auto o = std::make_shared<CheckCmdOptions>();
   CLI::App* sub = app.add_subcommand(
       "check", "prove with Z3 whether some pair applies to every input, and find dead pairs and empty goals");
   addCommonOptions(sub, o->common);
   sub->get_option("--strict")
-      ->description("exit 1 when anything is found: incompleteness, a dead pair, an empty goal, an unknown "
-                    "answer or a compile warning");
+      ->description(
+          "exit 1 when anything is found: incompleteness, a dead pair, an empty goal, an unknown "
+          "answer or a compile warning");
   sub->add_option("--timeout-ms", o->timeoutMs, "time budget of each solver query in ms; 0: none (default 10000)")
       ->check(CLI::Range(0u, 86400000u));
   sub->add_flag("-O,--optimize", o->optimize,

@@ -182,7 +182,8 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
 }  // namespace
 
 void registerCosim(CLI::App& app, int& exitCode) {
-  auto* o = new CosimOptions;  // lives as long as the process
+  // Shared with the callback, which the App owns: freed when the App is.
+  auto o = std::make_shared<CosimOptions>();
   CLI::App* sub = app.add_subcommand(
       "cosim", "co-simulate the emitted Verilog (Verilator) against the reference evaluator");
   addCommonOptions(sub, o->common);

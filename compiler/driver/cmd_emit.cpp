@@ -24,7 +24,8 @@ struct EmitCmdOptions {
 }  // namespace
 
 void registerEmit(CLI::App& app, int& exitCode) {
-  auto* o = new EmitCmdOptions;  // lives as long as the process
+  // Shared with the callback, which the App owns: freed when the App is.
+  auto o = std::make_shared<EmitCmdOptions>();
   CLI::App* sub = app.add_subcommand("emit", "write the program as synchronous Verilog and its JSON manifest");
   addCommonOptions(sub, o->common);
   sub->add_option("-o,--out-dir", o->outDir, "directory for <module>.v and <module>.json (default out/)");

@@ -46,19 +46,11 @@ int runEquiv(const EquivCmdOptions& o) {
     std::cerr << "gapps equiv: yosys not found on PATH (scripts/install-deps.sh installs it)\n";
     return 1;
   }
-  bool keep = !o.outDir.empty();
-  std::string work = keep ? o.outDir : eda::makeTempDir("gapps-equiv-");
-  std::error_code ec;
-  if (keep) fs::create_directories(work, ec);
-  if (work.empty() || ec) {
-    std::cerr << "gapps equiv: cannot create the work directory " << work << "\n";
-    return 1;
-  }
-  work = fs::absolute(work, ec).lexically_normal().string();
-  if (!work.empty() && work.back() == '/') work.pop_back();
-
+  // Everything that can fail on the inputs is checked before the work
+  // directory exists, so that a failed run leaves no temporary directory.
   equiv::Side a, b;
   std::string module, what;
+  std::unique_ptr<Compilation> c;
   if (!o.verilog.empty()) {
     for (const auto& f : o.verilog)
       if (!fs::exists(f)) {
@@ -78,11 +70,28 @@ int runEquiv(const EquivCmdOptions& o) {
     }
     what = fmt::format("{} vs {} (module {})", o.verilog[0], o.verilog[1], module);
   } else {
-    auto c = compileOrReport(o.common);
+    c = compileOrReport(o.common);
     if (!c) return 1;
+  }
+
+  bool keep = !o.outDir.empty();
+  std::string work = keep ? o.outDir : eda::makeTempDir("gapps-equiv-");
+  std::error_code ec;
+  if (keep) fs::create_directories(work, ec);
+  if (work.empty() || ec) {
+    std::cerr << "gapps equiv: cannot create the work directory " << work << "\n";
+    return 1;
+  }
+  work = fs::absolute(work, ec).lexically_normal().string();
+  if (!work.empty() && work.back() == '/') work.pop_back();
+
+  if (c) {
     EmittedDesign lin, log;
-    if (!emitInto(*c, SelectorKind::Linear, work + "/linear", lin) || !emitInto(*c, SelectorKind::Log, work + "/log", log))
+    if (!emitInto(*c, SelectorKind::Linear, work + "/linear", lin) ||
+        !emitInto(*c, SelectorKind::Log, work + "/log", log)) {
+      if (!keep) fs::remove_all(work, ec);
       return 1;
+    }
     module = lin.module;
     a = {"linear", lin.verilog};
     b = {"log", log.verilog};
@@ -137,7 +146,8 @@ int runEquiv(const EquivCmdOptions& o) {
 }  // namespace
 
 void registerEquiv(CLI::App& app, int& exitCode) {
-  auto* o = new EquivCmdOptions;  // lives as long as the process
+  // Shared with the callback, which the App owns: freed when the App is.
+  auto o = std::make_shared<EquivCmdOptions>();
   CLI::App* sub = app.add_subcommand(
       "equiv", "prove with yosys (miter + SAT) that the linear and log selector circuits are equivalent");
   addCommonOptions(sub, o->common);

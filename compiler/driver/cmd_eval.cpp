@@ -130,7 +130,8 @@ int runCsv(const Program& p, const std::string& path) {
 }  // namespace
 
 void registerEval(CLI::App& app, int& exitCode) {
-  auto* o = new EvalOptions;  // lives as long as the process
+  // Shared with the callback, which the App owns: freed when the App is.
+  auto o = std::make_shared<EvalOptions>();
   CLI::App* sub = app.add_subcommand("eval", "run the reference evaluator on input vectors");
   addCommonOptions(sub, o->common);
   sub->add_option("ASSIGN", o->assigns, "input values as NAME=VALUE (inputs not named are 0 or false)");

@@ -7,7 +7,8 @@
 namespace gapps::driver {
 
 void registerReduce(CLI::App& app, int& exitCode) {
-  auto* opts = new CommonOptions;  // lives as long as the process
+  // Shared with the callback, which the App owns: freed when the App is.
+  auto opts = std::make_shared<CommonOptions>();
   static bool optimize = false;
   CLI::App* sub = app.add_subcommand("reduce", "reduce a program to its condition-action pairs and print them");
   addCommonOptions(sub, *opts);

@@ -106,7 +106,10 @@ int runSynth(const SynthCmdOptions& o) {
   };
   for (SelectorKind k : kinds) {
     EmittedDesign e;
-    if (!emitInto(*c, k, work + "/" + selectorName(k), e)) return 1;
+    if (!emitInto(*c, k, work + "/" + selectorName(k), e)) {
+      if (!keep) std::filesystem::remove_all(work, ec);
+      return 1;
+    }
     rep.module = e.module;
     Design d{e.selector, e.dir, e.module, e.ports};
     SelectorResult sr;
@@ -130,7 +133,8 @@ int runSynth(const SynthCmdOptions& o) {
 }  // namespace
 
 void registerSynth(CLI::App& app, int& exitCode) {
-  auto* o = new SynthCmdOptions;  // lives as long as the process
+  // Shared with the callback, which the App owns: freed when the App is.
+  auto o = std::make_shared<SynthCmdOptions>();
   CLI::App* sub = app.add_subcommand(
       "synth", "synthesise the emitted circuit with yosys (and nextpnr-ice40): cells, depth and Fmax per selector");
   addCommonOptions(sub, o->common);

@@ -71,7 +71,8 @@ int runTestbench(const TestbenchCmdOptions& o) {
 }  // namespace
 
 void registerTestbench(CLI::App& app, int& exitCode) {
-  auto* o = new TestbenchCmdOptions;  // lives as long as the process
+  // Shared with the callback, which the App owns: freed when the App is.
+  auto o = std::make_shared<TestbenchCmdOptions>();
   CLI::App* sub = app.add_subcommand(
       "testbench", "write the design and a self-checking Verilog test bench with golden vectors from the evaluator");
   addCommonOptions(sub, o->common);
