@@ -38,24 +38,31 @@ find_path(Z3_INCLUDE_DIR z3++.h REQUIRED)
 target_include_directories(gapps_core PRIVATE ${Z3_INCLUDE_DIR})
 target_link_libraries(gapps_core PRIVATE ${Z3_LIB})
 
-# The co-simulation harness (sim/): linked into every Verilator model `gapps cosim` builds.
+# Co-simulation (sim/): vectors, model sources and test benches for the driver and the tests;
+# and the harness, a shared library that every Verilator model `gapps cosim` builds links, so
+# that a model always runs this build's evaluator and a change to it rebuilds no model.
 file(GLOB GAPPS_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sim/*.cpp)
+list(REMOVE_ITEM GAPPS_SIM_SOURCES ${CMAKE_SOURCE_DIR}/sim/harness.cpp)
 add_library(gapps_sim STATIC ${GAPPS_SIM_SOURCES})
 target_include_directories(gapps_sim PUBLIC ${CMAKE_SOURCE_DIR}/sim)
-target_link_libraries(gapps_sim PUBLIC gapps_core CLI11::CLI11)
+target_link_libraries(gapps_sim PUBLIC gapps_core)
+set_target_properties(gapps_core gapps_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_library(gapps_harness SHARED ${CMAKE_SOURCE_DIR}/sim/harness.cpp)
+target_link_libraries(gapps_harness PRIVATE gapps_sim gapps_core CLI11::CLI11)
 
 file(GLOB GAPPS_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/compiler/driver/*.cpp)
 add_executable(gapps ${GAPPS_DRIVER_SOURCES})
 target_link_libraries(gapps PRIVATE gapps_core CLI11::CLI11)
 target_compile_definitions(gapps PRIVATE GAPPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# What `gapps cosim` links a model with (compiler/driver/cosim_model.cpp): these very libraries.
+# What `gapps cosim` links a model with (compiler/driver/cosim_model.cpp): this build's harness.
 target_link_libraries(gapps PRIVATE gapps_sim)
+add_dependencies(gapps gapps_harness)
 set(GAPPS_SIM_SANITIZE "")
 if(GAPPS_SANITIZE OR GAPPS_FUZZ)
   set(GAPPS_SIM_SANITIZE "-fsanitize=address,undefined")
 endif()
-target_compile_definitions(gapps PRIVATE GAPPS_SIM_LIB="$<TARGET_FILE:gapps_sim>" GAPPS_CORE_LIB="$<TARGET_FILE:gapps_core>"
-  GAPPS_SIM_LINK_EXTRA="$<TARGET_FILE:fmt::fmt> ${Z3_LIB} ${GAPPS_SIM_SANITIZE}" GAPPS_SIM_CXX="${CMAKE_CXX_COMPILER}")
+target_compile_definitions(gapps PRIVATE GAPPS_HARNESS_LIB="$<TARGET_FILE:gapps_harness>"
+  GAPPS_SIM_LINK_EXTRA="${GAPPS_SIM_SANITIZE}" GAPPS_SIM_CXX="${CMAKE_CXX_COMPILER}")
 
 # The program generator (tests/gen): the property test, `gapps-gen` and the reduction benchmark.
 add_library(gapps_gen STATIC ${CMAKE_SOURCE_DIR}/tests/gen/gen.cpp)
@@ -78,6 +85,7 @@ gtest_discover_tests(gapps_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME hdl_selectors COMMAND ${CMAKE_SOURCE_DIR}/tests/hdl/check_selectors.sh)
 add_test(NAME golden COMMAND ${CMAKE_SOURCE_DIR}/tests/golden/run.sh $<TARGET_FILE:gapps>)
 add_test(NAME cli COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/run.sh $<TARGET_FILE:gapps>)
+add_test(NAME check_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/check/run.sh $<TARGET_FILE:gapps>)
 # Co-simulation (tests/cosim): Verilator against the evaluator, Icarus test benches. Built
 # models are cached in the build directory, so a second run skips the Verilator builds.
 foreach(t rules corrupt random)

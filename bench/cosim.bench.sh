@@ -8,6 +8,7 @@
 #   - the Verilator model alone (`--only model`): the same vectors and cycles,
 #     no evaluator;
 #   - the reference evaluator alone (`--only evaluator`): the same vectors, no model;
+# the loop again with --threads 2 (the evaluator's work shared by two threads);
 # each the median of 3 runs, in vectors per second of the harness's own timing
 # (the loop only: no compile, no model start). Also the cost of a model build
 # (Verilator's runtime already cached) and the start of a cached run.
@@ -50,7 +51,7 @@ median3() {
 
 rows=""
 notes=""
-for spec in "diff_drive|$root/rules/diff_drive.gapps|1000000" "bench-rules 1000|$large|100000"; do
+for spec in "diff_drive|$root/rules/diff_drive.gapps|1000000" "bench-rules-1000|$large|100000"; do
   IFS='|' read -r name file n <<<"$spec"
   echo "cosim.bench: $name" >&2
   pairs=$("$gapps" reduce "$file" 2>/dev/null | tail -1 | sed 's/ pairs//')
@@ -63,14 +64,15 @@ for spec in "diff_drive|$root/rules/diff_drive.gapps|1000000" "bench-rules 1000|
   "$gapps" cosim "$file" --selector log --cache-dir "$cache" --vectors 1 --no-progress >/dev/null 2>&1
   t2=$(now)
   loop=$(median3 "$file" --vectors "$n")
+  loop2=$(median3 "$file" --vectors "$n" --threads 2)
   model=$(median3 "$file" --vectors "$n" --only model)
   evalr=$(median3 "$file" --vectors "$n" --only evaluator)
-  rows+=$(awk -v name="$name" -v pairs="$pairs" -v n="$n" -v loop="$loop" -v model="$model" -v ev="$evalr" \
-    -v b="$(echo "$t1 - $t0" | bc)" -v s="$(echo "$t2 - $t1" | bc)" 'BEGIN {
-      printf "| %s | %s | %d | %d | %d | %d | %.0f%% | %.0f%% | %.1f s | %.2f s |\n",
-        name, pairs, n, loop, model, ev, 100 * loop / model, 100 * ev / model, b, s }')
+  rows+=$(awk -v name="$name" -v pairs="$pairs" -v n="$n" -v loop="$loop" -v loop2="$loop2" -v model="$model" \
+    -v ev="$evalr" -v b="$(echo "$t1 - $t0" | bc)" -v s="$(echo "$t2 - $t1" | bc)" 'BEGIN {
+      printf "| %s | %s | %d | %d (%.0f%%) | %d (%.0f%%) | %d | %d (%.0f%%) | %.1f s | %.2f s |\n",
+        name, pairs, n, loop, 100 * loop / model, loop2, 100 * loop2 / model, model, ev, 100 * ev / model, b, s }')
   rows+=$'\n'
-  notes+="$name $loop $model $evalr"$'\n'
+  notes+="$name $loop $model $evalr $loop2"$'\n'
 done
 
 {
@@ -78,14 +80,17 @@ done
   echo
   echo "Vectors per second of the co-simulation loop (bench/cosim.bench.sh; log selector; median of 3 runs). The loop generates each vector, clocks the Verilated model (two evaluations a cycle), runs the reference evaluator and compares every output and \`error\` before and after each clock edge. *Model alone* and *evaluator alone* run the same vectors through one side only. Build: a model build with Verilator's runtime already cached; start: a cached run of one vector (compile, cache lookup, harness start)."
   echo
-  echo "| program | pairs | vectors | loop | model alone | evaluator alone | loop / model | evaluator / model | build | start |"
-  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"
+  echo "Measured with a load average of $(cut -d' ' -f1 /proc/loadavg) on $(nproc) cores: the machine is shared, so the ratios, measured side by side, are the figures to trust. Percentages are of the model alone."
+  echo
+  echo "| program | pairs | vectors | loop | loop, \`--threads 2\` | model alone | evaluator alone | build | start |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
   printf '%s' "$rows"
   echo
   printf '%s' "$notes" | awk '{
       pct = 100 * $2 / $3
-      verdict = pct >= 30 ? "meets" : "misses"
-      printf "- %s: the loop keeps %.0f%% of the bare model'"'"'s speed and %s the 30%% goal; the evaluator alone runs at %.0f%% of the model.\n", $1, pct, verdict, 100 * $4 / $3 }'
+      pct2 = 100 * $5 / $3
+      verdict = pct >= 30 ? "meets" : pct2 >= 30 ? "meets only with two threads" : "misses"
+      printf "- %s: the loop keeps %.0f%% of the bare model'"'"'s speed (%.0f%% with two threads) and %s the 30%% goal; the evaluator alone runs at %.0f%% of the model.\n", $1, pct, 100 * $5 / $3, verdict, 100 * $4 / $3 }'
   echo "- Where the time goes: the loop costs about the sum of the evaluator and the model, and the reference evaluator (an interpreter over the expression DAG, one \`ExprDag::apply\` per node) is the slower side by far: the loop can never exceed the evaluator's own speed. The model is Verilator's compiled C++; the gap grows with the program, since both do work proportional to the nodes."
 }  >"$out"
 echo "cosim.bench: wrote $out" >&2

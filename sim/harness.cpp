@@ -1,9 +1,10 @@
 // The co-simulation harness: a Verilated model of an emitted circuit driven
 // cycle by cycle against the reference evaluator (compiler/eval.h).
 //
-// It is linked into every model `gapps cosim` builds (the glue's main() calls
-// harnessMain) and compiles the .gapps file itself, so the expected values come
-// from the evaluator in this process, never from a file. Command line:
+// It is the shared library every model `gapps cosim` builds links (the glue's
+// main() calls harnessMain), and it compiles the .gapps file itself, so the
+// expected values come from the evaluator in this process, never from a file.
+// Command line:
 //
 //   HARNESS FILE [--max-depth D --max-pairs P --strict]   compile options, as gapps
 //           [--vectors N] [--seed S] [--vcd F] [--show K]
@@ -11,9 +12,9 @@
 //
 // Each cycle c drives one vector v_c (or, on a reset cycle, rst = 1 with random
 // inputs) and checks twice:
-//   1. inputs and rst set, clk low, eval: the outputs must still be the previous
-//      cycle's expected values. A combinational path to an output, an
-//      asynchronous reset or zero latency shows up here;
+//   1. inputs and rst set, clk low, eval: the outputs must not have moved since
+//      the last edge. A combinational path to an output, an asynchronous reset
+//      or zero latency shows up here;
 //   2. clk high, eval: the outputs must be f(v_c), the evaluator's result (on a
 //      reset cycle: every field its default and error 0). A latency of two
 //      clocks, or any wrong value, shows up here.
@@ -187,8 +188,8 @@ public:
     if (!o_.vcd.empty()) {
       std::string err;
       if (!m.openTrace(o_.vcd, &err)) {
-        std::cerr << "gapps cosim: " << err << "\n";
-        return 2;
+        std::cerr << "gapps cosim: error: " << err << "\n";
+        return 1;
       }
     }
     const VectorSource src(p_.inputs(), o_.seed, o_.vectors);

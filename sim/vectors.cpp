@@ -129,10 +129,12 @@ void VectorSource::sideAt(uint64_t k, std::vector<i128>& out) const {
 
 std::string VectorSource::describe() const {
   uint64_t corners = std::min(cornerCount_, total_);
+  uint64_t mixed = corners > sweepCount_ ? corners - sweepCount_ : 0;
   std::string how = allCombinations_ ? "all combinations"
-                                     : fmt::format("each input alone, then {} random combinations",
-                                                   corners > sweepCount_ ? corners - sweepCount_ : 0);
-  return fmt::format("{} corner vectors ({}), {} random (seed {})", corners, how, total_ - corners, seed_);
+                                     : fmt::format("each input alone, then {} random combination{}", mixed,
+                                                   mixed == 1 ? "" : "s");
+  return fmt::format("{} corner vector{} ({}), {} random (seed {})", corners, corners == 1 ? "" : "s", how,
+                     total_ - corners, seed_);
 }
 
 }  // namespace gapps::sim

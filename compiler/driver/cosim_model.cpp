@@ -1,9 +1,12 @@
 // The co-simulation model cache: see cosim_model.h.
 //
-// The build directory's paths and libraries come from CMake (CMakeLists.txt,
-// target gapps): the harness library, the compiler library and what it links,
-// the C++ compiler CMake used and the sanitizer flags of a GAPPS_SANITIZE build,
-// so that a model links against exactly the libraries of this gapps binary.
+// The build's paths come from CMake (CMakeLists.txt, target gapps): the harness
+// library (a shared library holding the harness and the compiler library), the
+// C++ compiler CMake used and the sanitizer flags of a GAPPS_SANITIZE build. A
+// model links the harness library by path, with an rpath to it, so it always
+// runs this build's harness and evaluator: they are not part of the cache key,
+// and a change to them rebuilds no model. The seam between the model and the
+// harness is sim/model.h, whose text is part of the key.
 #include "cosim_model.h"
 
 #include <fmt/format.h>
@@ -22,8 +25,8 @@
 #include "../../sim/hash.h"
 #include "commands.h"
 
-#if !defined(GAPPS_SIM_LIB) || !defined(GAPPS_CORE_LIB) || !defined(GAPPS_SIM_LINK_EXTRA) || !defined(GAPPS_SIM_CXX)
-#error "CMakeLists.txt passes GAPPS_SIM_LIB, GAPPS_CORE_LIB, GAPPS_SIM_LINK_EXTRA and GAPPS_SIM_CXX to the gapps target"
+#if !defined(GAPPS_HARNESS_LIB) || !defined(GAPPS_SIM_LINK_EXTRA) || !defined(GAPPS_SIM_CXX)
+#error "CMakeLists.txt passes GAPPS_HARNESS_LIB, GAPPS_SIM_LINK_EXTRA and GAPPS_SIM_CXX to the gapps target"
 #endif
 
 namespace gapps::driver {
@@ -33,7 +36,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr size_t kMaxModels = 64;
-const char* const kCacheFormat = "gapps-cosim-model-1";
+const char* const kCacheFormat = "gapps-cosim-model-2";
 
 std::string simIncludeDir() { return std::string(GAPPS_SOURCE_DIR) + "/sim"; }
 
@@ -53,7 +56,8 @@ std::string joinWords(const std::vector<std::string>& v) {
 
 // The libraries and flags a model links after its own objects, in link order.
 std::vector<std::string> linkItems() {
-  std::vector<std::string> v = {GAPPS_SIM_LIB, GAPPS_CORE_LIB};
+  const std::string lib = GAPPS_HARNESS_LIB;
+  std::vector<std::string> v = {lib, "-Wl,-rpath," + fs::path(lib).parent_path().string()};
   for (const std::string& w : splitWords(GAPPS_SIM_LINK_EXTRA)) v.push_back(w);
   return v;
 }
@@ -167,12 +171,14 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
     *err = "verilator is not on PATH (Debian package verilator)";
     return "";
   }
+  // Two processes (about 0.1 s): a new Verilator or compiler means new objects.
   const std::string verilatorVersion = eda::versionLine({"verilator", "--version"});
+  const std::string cxxVersion = eda::versionLine({GAPPS_SIM_CXX, "--version"});
   const std::vector<std::string> link = linkItems();
 
   // The runtime objects depend on Verilator, the compiler, the flags and tracing only.
   sim::ContentHash rt;
-  rt.add(kCacheFormat).add(verilatorVersion).add(GAPPS_SIM_CXX).add(cxxFlags()).add(uint64_t{r.trace});
+  rt.add(kCacheFormat).add(verilatorVersion).add(GAPPS_SIM_CXX).add(cxxVersion).add(cxxFlags()).add(uint64_t{r.trace});
   const std::string rtDir = dir + "/runtime-" + rt.hex();
   std::vector<std::string> rtObjects;
   if (fs::exists(rtDir + "/objects")) {
@@ -182,13 +188,10 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
   }
 
   sim::ContentHash key;
-  key.add(kCacheFormat).add(kVersion).add(verilatorVersion).add(GAPPS_SIM_CXX).add(cxxFlags());
+  key.add(kCacheFormat).add(kVersion).add(verilatorVersion).add(GAPPS_SIM_CXX).add(cxxVersion).add(cxxFlags());
   key.add(r.verilog).add(r.wrapperModule).add(r.wrapper).add(r.glue).add(r.config);
   key.add(uint64_t{r.trace}).add(uint64_t{r.givenVerilog});
-  for (const std::string& l : link) {
-    key.add(l);
-    if (fs::is_regular_file(l, ec)) key.addFile(l);  // the harness and evaluator are linked in
-  }
+  for (const std::string& l : link) key.add(l);
   key.addFile(simIncludeDir() + "/model.h");
   const std::string entry = dir + "/model-" + key.hex();
   const std::string harness = entry + "/harness";

@@ -4,12 +4,15 @@
 // A model is an executable built by
 //   verilator --cc --exe --build -O3 --x-assign fast --x-initial fast --noassert
 // from the design's Verilog, the wrapper, the glue and the configuration that
-// sim/glue.h generates, linked with the harness (library gapps_sim) and the
-// compiler library (the reference evaluator). Builds are cached by content: the
-// key hashes the Verilog, the generated sources, the harness and compiler
-// libraries' bytes, the Verilator version, every flag and the gapps version,
-// so an unchanged design starts at once and any change rebuilds. Tracing
-// (--trace) is part of the key, so waveform models are separate entries.
+// sim/glue.h generates, linked with the shared harness library (gapps_harness:
+// sim/harness.cpp and the compiler library with the reference evaluator).
+// Builds are cached by content: the key hashes the Verilog, the generated
+// sources, sim/model.h (the seam to the harness), the harness library's path,
+// the Verilator and compiler versions, every flag and the gapps version, so an
+// unchanged design starts at once and a changed one rebuilds; the harness and
+// evaluator are loaded from this build at run time, so changing them rebuilds
+// nothing. Tracing (--trace) is part of the key: waveform models are separate
+// entries.
 //
 // Cache layout (DIR from --cache-dir, $GAPPS_CACHE_DIR, $XDG_CACHE_HOME/gapps/cosim
 // or ~/.cache/gapps/cosim):
