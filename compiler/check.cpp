@@ -1,6 +1,6 @@
 // `gapps check`: completeness, dead pairs and empty goals, decided by Z3 (see check.h).
 //
-// Two incremental solvers over one encoding of the program (smt.h):
+// Three incremental solvers over one encoding of the program (smt.h):
 //   prefix   h_k -> c_k for every pair, and ¬c_j added for each pair j once it
 //            has been looked at, in order. Pair k can be chosen iff
 //            sat(prefix; assuming h_k); some input has no pair iff prefix alone
@@ -43,13 +43,11 @@ constexpr size_t kExplain = 200;
 z3::check_result ask(z3::solver& s, const z3::expr_vector& assumptions, CheckResult& r) {
   ++r.queries;
   z3::check_result a;
-  auto T0 = std::chrono::steady_clock::now();
   try {
     a = s.check(assumptions);
   } catch (const z3::exception&) {
     a = z3::unknown;
   }
-  if (getenv("GAPPS_PROF")) fprintf(stderr, "q %u asm %.4f s -> %d\n", assumptions.size(), std::chrono::duration<double>(std::chrono::steady_clock::now() - T0).count(), (int)a);
   if (a == z3::unknown) ++r.unknowns;
   return a;
 }
@@ -203,8 +201,9 @@ std::string formatCheck(const Program& p, const SourceManager& sm, const CheckRe
   std::string out;
   const std::string top = sm.format(p.module->topLoc);
   std::vector<std::string> names = p.inputNames();
-  out += fmt::format("{}: checking '{}': {} pairs over {} inputs ({})\n", p.module->mainFile, p.module->name,
-                     p.pairs.size(), p.inputs().size(), solverVersion());
+  out += fmt::format("{}: checking '{}': {} pair{} over {} input{} ({})\n", p.module->mainFile, p.module->name,
+                     p.pairs.size(), p.pairs.size() == 1 ? "" : "s", p.inputs().size(),
+                     p.inputs().size() == 1 ? "" : "s", solverVersion());
   switch (r.complete) {
     case Verdict::Holds:
       out += fmt::format("{}: note: complete: some condition holds for every input, so 'error' is never 1\n", top);
@@ -241,39 +240,43 @@ std::string formatCheck(const Program& p, const SourceManager& sm, const CheckRe
     const PairCheck& pc = r.pairs[k];
     const std::string at = sm.format(p.pairs[k].origin.formLoc);
     if (pc.status == PairStatus::Unsat)
-      out += fmt::format("{}: warning: pair [{}] can never be chosen: its condition is unsatisfiable\n  {}\n", at,
-                         k, pairLine(k)) +
+      out += fmt::format("{}: warning: pair [{}] can never be chosen: its condition is unsatisfiable\n  {}\n", at, k,
+                         pairLine(k)) +
              origin(k);
     else if (pc.status == PairStatus::Shadowed && pc.shadowers.size() == 1 &&
              p.pairs[pc.shadowers[0]].cond == p.pairs[k].cond)
-      out += fmt::format("{}: warning: pair [{}] can never be chosen: pair [{}] has the same condition\n  {}\n", at,
-                         k, pc.shadowers[0], pairLine(k)) +
+      out += fmt::format("{}: warning: pair [{}] can never be chosen: pair [{}] has the same condition\n  {}\n", at, k,
+                         pc.shadowers[0], pairLine(k)) +
              origin(k);
     else if (pc.status == PairStatus::Dead || (pc.status == PairStatus::Shadowed && pc.shadowers.empty()))
       out += fmt::format(
-                 "{}: warning: pair [{}] can never be chosen: every input that satisfies its condition satisfies "
-                 "an earlier pair's{}\n  {}\n",
-                 at, k, pc.status == PairStatus::Dead ? fmt::format(" (reasons are given for the first {} only)", kExplain) : "", pairLine(k)) +
+                 "{}: warning: pair [{}] can never be chosen: wherever its condition holds, an earlier pair's "
+                 "holds too{}\n  {}\n",
+                 at, k, pc.status == PairStatus::Dead ? fmt::format(" (reasons are given for {} only)", kExplain) : "",
+                 pairLine(k)) +
              origin(k);
     else if (pc.status == PairStatus::Shadowed)
       out += fmt::format(
-                 "{}: warning: pair [{}] can never be chosen: every input that satisfies its condition satisfies "
-                 "{} {}\n  {}\n",
-                 at, k, pc.shadowers.size() == 1 ? "that of" : "one of", pairList(pc.shadowers), pairLine(k)) +
+                 "{}: warning: pair [{}] can never be chosen: wherever its condition holds, that of {} {} holds "
+                 "too\n  {}\n",
+                 at, k, pc.shadowers.size() == 1 ? "earlier pair" : "one of the earlier pairs", pairList(pc.shadowers),
+                 pairLine(k)) +
              origin(k);
     else if (pc.status == PairStatus::Unknown)
-      out += fmt::format("{}: warning: pair [{}]: unknown whether it can be chosen (the solver ran out of time)\n",
-                         at, k);
+      out +=
+          fmt::format("{}: warning: pair [{}]: unknown whether it can be chosen (the solver ran out of time)\n", at, k);
   }
   for (const EmptyGoal& e : r.emptyGoals)
     out += fmt::format("{}: warning: the goal '{}' reduced to nothing: {}\n", sm.format(e.loc), e.goal,
                        e.noRule ? "no rule matches it" : "its rules gave no pair (every combination was unmergeable)");
   for (const std::string& e : r.internalErrors) out += fmt::format("gapps: internal error: {}\n", e);
-  const char* comp = r.complete == Verdict::Holds ? "complete" : r.complete == Verdict::Fails ? "incomplete" : "completeness unknown";
+  const char* comp = r.complete == Verdict::Holds   ? "complete"
+                     : r.complete == Verdict::Fails ? "incomplete"
+                                                    : "completeness unknown";
   size_t dead = r.deadCount();
-  out += fmt::format("{}: {} dead pair{}, {} empty goal{}, {} unknown; {} queries in {:.2f} s\n", comp, dead,
+  out += fmt::format("{}: {} dead pair{}, {} empty goal{}, {} unknown; {} quer{} in {:.2f} s\n", comp, dead,
                      dead == 1 ? "" : "s", r.emptyGoals.size(), r.emptyGoals.size() == 1 ? "" : "s", r.unknowns,
-                     r.queries, r.seconds);
+                     r.queries, r.queries == 1 ? "y" : "ies", r.seconds);
   return out;
 }
 

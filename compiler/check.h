@@ -50,7 +50,7 @@ struct CheckResult {
   Verdict complete = Verdict::Unknown;  // Holds: `error` is never 1
   std::vector<i128> counterexample;     // Fails: no condition holds for these inputs
   std::vector<PairCheck> pairs;
-  std::vector<EmptyGoal> emptyGoals;    // deduplicated, in source order
+  std::vector<EmptyGoal> emptyGoals;        // deduplicated, in source order
   std::vector<std::string> internalErrors;  // the evaluator contradicted the solver: a bug in gapps
   int queries = 0;
   int unknowns = 0;

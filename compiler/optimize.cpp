@@ -1,13 +1,15 @@
 // `-O`: dead pairs and implied conjuncts removed, proved by Z3 (see optimize.h).
 //
-// One incremental solver holds g_j -> ¬c'_j for every kept pair j so far (c'_j its
-// new condition; the disjunction of the c'_j equals that of the original c_j, so
+// One incremental solver holds ¬c'_j for every kept pair j so far (c'_j its new
+// condition; the disjunction of the c'_j equals that of the original c_j, so
 // either would do), and for the pair k at hand h_k -> c_k, a_i -> x_i and
 // b_i -> ¬x_i for its conjuncts x_i. Then
-//     pair k dead          unsat(g.., h_k)
-//     x_i implied          unsat(g.., a_j for the kept j ≠ i, b_i)
+//     pair k dead          unsat(h_k)
+//     x_i implied          unsat(a_j for the kept j ≠ i, b_i)
 // Conjuncts are tried left to right, each against the ones still kept, so the
 // result is a maximal set of droppable conjuncts (not necessarily the largest).
+// The earlier pairs are assertions, not assumptions, so a query's set-up does
+// not grow with the program, and what the solver learns carries over.
 #include "optimize.h"
 
 #include <fmt/format.h>
@@ -64,7 +66,6 @@ Program optimizeProgram(const Program& p, const CheckOptions& o, OptimizeReport*
   SmtEncoder enc(ctx, q.dag, makeInputVars(ctx, *p.module));
   z3::solver s(ctx);
   if (o.timeoutMs) s.set("timeout", o.timeoutMs);
-  z3::expr_vector guards(ctx);
   int fresh = 0;
   auto literal = [&]() { return ctx.bool_const(fmt::format("o!{}", fresh++).c_str()); };
 
@@ -73,7 +74,6 @@ Program optimizeProgram(const Program& p, const CheckOptions& o, OptimizeReport*
     z3::expr hk = literal();
     s.add(z3::implies(hk, enc.boolean(pr.cond)));
     z3::expr_vector as(ctx);
-    for (const z3::expr& g : guards) as.push_back(g);
     as.push_back(hk);
     if (ask(s, as, r) == z3::unsat) {
       r.droppedPairs.push_back(k);
@@ -93,7 +93,6 @@ Program optimizeProgram(const Program& p, const CheckOptions& o, OptimizeReport*
     for (size_t i = 0; i < conj.size(); ++i) {
       if (q.dag.isTrue(conj[i])) continue;
       z3::expr_vector ai(ctx);
-      for (const z3::expr& g : guards) ai.push_back(g);
       for (size_t j = 0; j < conj.size(); ++j)
         if (j != i && kept[j]) ai.push_back(a[j]);
       ai.push_back(b[i]);
@@ -107,9 +106,7 @@ Program optimizeProgram(const Program& p, const CheckOptions& o, OptimizeReport*
       if (kept[i]) rest.push_back(conj[i]);
     Pair np = pr;
     np.cond = rest.size() == conj.size() ? pr.cond : q.dag.mkAnd(rest);
-    z3::expr g = literal();
-    s.add(z3::implies(g, !enc.boolean(np.cond)));
-    guards.push_back(g);
+    s.add(!enc.boolean(np.cond));
     r.newIndex.push_back(static_cast<int>(q.pairs.size()));
     q.pairs.push_back(std::move(np));
   }
@@ -127,8 +124,8 @@ std::string formatOptimizeReport(const Program& original, const OptimizeReport& 
     for (; c < r.droppedConjuncts.size() && r.droppedConjuncts[c].pair == k; ++c) {
       std::string t = original.dag.print(r.droppedConjuncts[c].node, names);
       if (t.size() > 100) t = t.substr(0, 97) + "...";
-      out += fmt::format("-O: pair [{}]: conjunct {} dropped: implied by the earlier pairs' failure and the rest\n",
-                         k, t);
+      out +=
+          fmt::format("-O: pair [{}]: conjunct {} dropped: implied by the earlier pairs' failure and the rest\n", k, t);
     }
   }
   out += fmt::format(

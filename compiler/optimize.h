@@ -24,8 +24,8 @@ namespace gapps {
 struct OptimizeReport {
   std::vector<size_t> droppedPairs;  // indices in the original program
   struct Conjunct {
-    size_t pair;    // index in the original program
-    NodeId node;    // the conjunct (a node of both programs' DAGs)
+    size_t pair;  // index in the original program
+    NodeId node;  // the conjunct (a node of both programs' DAGs)
   };
   std::vector<Conjunct> droppedConjuncts;
   std::vector<int> newIndex;  // original pair -> its index in the result, -1 if dropped

@@ -217,7 +217,8 @@ i128 SmtEncoder::inputValue(const z3::model& m, size_t i) const {
   int w = static_cast<int>(e.get_sort().bv_size());
   // Inputs are the DAG's first nodes, in declaration order (expr.h).
   const Node& in = dag_.node(static_cast<NodeId>(i));
-  if (in.op != Op::Input || in.value != static_cast<i128>(i)) throw std::logic_error("SmtEncoder: input nodes out of order");
+  if (in.op != Op::Input || in.value != static_cast<i128>(i))
+    throw std::logic_error("SmtEncoder: input nodes out of order");
   return wrapTo(u, w, in.type.isSigned);
 }
 

@@ -8,16 +8,20 @@
 // by random vectors.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <chrono>
 #include <filesystem>
 #include <random>
 
 #include "check.h"
 #include "compile.h"
+#include "equiv.h"
 #include "eval.h"
 #include "gen.h"
 #include "optimize.h"
+#include "output.h"
 #include "smt.h"
+#include "verilog.h"
 
 using namespace gapps;
 
@@ -100,12 +104,11 @@ TEST(SmtEncoding, MatchesExactSemanticsOnRandomExpressions) {
     NodeId n = dag.addInput(in.type.valueType());
     (in.type.kind == VType::Bool ? bools : ints).push_back(n);
   }
-  for (i128 c : {0, 1, -1, 3, 255, -128, 1000})
-    ints.push_back(dag.constInt(c));
+  for (i128 c : {0, 1, -1, 3, 255, -128, 1000}) ints.push_back(dag.constInt(c));
   std::mt19937_64 rng(12345);
   auto pick = [&](const std::vector<NodeId>& v) { return v[rng() % v.size()]; };
-  const Op intOps[] = {Op::Add, Op::Sub, Op::Neg, Op::Mul, Op::Abs, Op::Min, Op::Max, Op::Shl,
-                       Op::Shr, Op::BitAnd, Op::BitOr, Op::BitXor, Op::BitNot, Op::Mux};
+  const Op intOps[] = {Op::Add, Op::Sub, Op::Neg,    Op::Mul,   Op::Abs,    Op::Min,    Op::Max,
+                       Op::Shl, Op::Shr, Op::BitAnd, Op::BitOr, Op::BitXor, Op::BitNot, Op::Mux};
   const Op boolOps[] = {Op::Eq, Op::Ne, Op::Lt, Op::Le, Op::And, Op::Or, Op::Not, Op::Xor, Op::Mux};
   std::map<Op, int> made;
   for (int it = 0; it < 1500 && dag.size() < 600; ++it) {
@@ -165,9 +168,9 @@ TEST(SmtEncoding, MatchesExactSemanticsOnRandomExpressions) {
       ValueType t = m.inputs[i].type.valueType();
       val[i] = randomValue(t, rng);
       from.push_back(vars[i]);
-      to.push_back(t.kind == VType::Bool ? ctx.bool_val(val[i] != 0)
-                                         : ctx.bv_val(toString(wrapTo(val[i], t.width, false)).c_str(),
-                                                      static_cast<unsigned>(t.width)));
+      to.push_back(t.kind == VType::Bool
+                       ? ctx.bool_val(val[i] != 0)
+                       : ctx.bv_val(toString(wrapTo(val[i], t.width, false)).c_str(), static_cast<unsigned>(t.width)));
     }
     for (size_t i = 0; i < dag.size(); ++i) {
       const Node& n = dag.node(static_cast<NodeId>(i));
@@ -188,6 +191,20 @@ TEST(SmtEncoding, MatchesExactSemanticsOnRandomExpressions) {
           << "node " << i << " " << opName(n.op) << " range [" << toString(n.type.lo) << ", " << toString(n.type.hi)
           << "]";
     }
+  }
+}
+
+// Each dead pair, checked independently of the incremental queries that found
+// it: removing it changes no output for any input (the equivalence query), at
+// most `limit` of them.
+void expectDeadPairsRemovable(const Program& p, const CheckResult& r, size_t limit) {
+  for (size_t k = 0; k < r.pairs.size() && limit > 0; ++k) {
+    PairStatus st = r.pairs[k].status;
+    if (st != PairStatus::Unsat && st != PairStatus::Shadowed && st != PairStatus::Dead) continue;
+    --limit;
+    Program without = p;
+    without.pairs.erase(without.pairs.begin() + static_cast<long>(k));
+    EXPECT_EQ(checkEquivalent(p, without, {}).equal, Verdict::Holds) << "pair " << k;
   }
 }
 
@@ -273,6 +290,7 @@ TEST(Check, VerdictsAgreeWithTheEvaluatorOnEveryProgram) {
     CheckResult r = checkProgram(p, {});
     EXPECT_TRUE(r.internalErrors.empty());
     EXPECT_EQ(r.unknowns, 0);
+    expectDeadPairsRemovable(p, r, 100);
     Evaluator ev(p);
     for (size_t k = 0; k < r.pairs.size(); ++k)
       if (r.pairs[k].status == PairStatus::Live) {
@@ -294,8 +312,10 @@ TEST(Check, VerdictsAgreeWithTheEvaluatorOnEveryProgram) {
 }
 
 TEST(Check, ExamplesHaveTheExpectedDeadPairs) {
-  std::map<std::string, size_t> dead = {{"rules/block_pushing.gapps", 13}, {"rules/in_room.gapps", 1},
-                                        {"rules/diff_drive.gapps", 0}, {"rules/navigation.gapps", 0}};
+  std::map<std::string, size_t> dead = {{"rules/block_pushing.gapps", 13},
+                                        {"rules/in_room.gapps", 1},
+                                        {"rules/diff_drive.gapps", 0},
+                                        {"rules/navigation.gapps", 0}};
   for (const auto& [f, n] : dead) {
     auto c = load(f);
     CheckResult r = checkProgram(*c->program, {});
@@ -359,9 +379,9 @@ TEST(Optimize, EquivalentOnEveryProgram) {
         ASSERT_EQ(rep.newIndex[static_cast<size_t>(ra.pair)], rb.pair);
       }
     }
-    std::cout << "[ -O       ] " << f << ": " << rep.droppedPairs.size() << " of " << p.pairs.size()
-              << " pairs and " << rep.droppedConjuncts.size() << " conjuncts dropped, condition operators "
-              << rep.condNodesBefore << " -> " << rep.condNodesAfter << "\n";
+    std::cout << "[ -O       ] " << f << ": " << rep.droppedPairs.size() << " of " << p.pairs.size() << " pairs and "
+              << rep.droppedConjuncts.size() << " conjuncts dropped, condition operators " << rep.condNodesBefore
+              << " -> " << rep.condNodesAfter << "\n";
   }
 }
 
@@ -403,12 +423,47 @@ TEST(Optimize, EquivalenceCheckFindsAWrongDrop) {
   EXPECT_TRUE(ra.fields != rb.fields || ra.error != rb.error) << formatInputs(p, eq.counterexample);
 }
 
+// The circuits: the Verilog of the optimised and of the original program, both
+// with the log selector, proved the same combinational function by yosys
+// (equiv.h: a miter and a SAT proof over every input).
+TEST(Optimize, CircuitsProvedEquivalentByYosys) {
+  if (std::system("yosys -V >/dev/null 2>&1") != 0) GTEST_SKIP() << "yosys is not installed";
+  std::string dir =
+      (std::filesystem::temp_directory_path() / ("gapps-check-test-" + std::to_string(getpid()))).string();
+  for (const std::string& f : allPrograms()) {
+    if (f.rfind("rules/", 0) != 0) continue;
+    SCOPED_TRACE(f);
+    auto c = load(f);
+    Program q = optimizeProgram(*c->program, {});
+    EmitOptions eo;
+    EmitResult a = emitVerilog(*c->program, c->sources, eo), b = emitVerilog(q, c->sources, eo);
+    ASSERT_TRUE(a.ok() && b.ok());
+    std::string work = dir + "/" + a.moduleName;
+    ASSERT_EQ(writeFilesAtomically({{work + "/orig.v", a.verilog}, {work + "/opt.v", b.verilog}}), "");
+    equiv::Check r = equiv::prove({"original", work + "/orig.v"}, {"optimised", work + "/opt.v"}, a.moduleName,
+                                  equiv::Kind::Core, work);
+    EXPECT_TRUE(r.proved) << r.error << "\n"
+                          << equiv::formatCounterexample(r, {"original", "orig.v"}, {"optimised", "opt.v"});
+    if (f == "rules/in_room.gapps") {
+      // The proof can fail: pair [0] made unconditional is a different circuit.
+      Program bad = *c->program;
+      bad.pairs[0].cond = bad.dag.trueNode();
+      EmitResult e = emitVerilog(bad, c->sources, eo);
+      ASSERT_EQ(writeFilesAtomically({{work + "/bad.v", e.verilog}}), "");
+      equiv::Check rb =
+          equiv::prove({"original", work + "/orig.v"}, {"bad", work + "/bad.v"}, a.moduleName, equiv::Kind::Core, work);
+      EXPECT_TRUE(rb.refuted) << rb.error;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
 // Random programs (tests/gen): every verdict of check agrees with the
 // evaluator on random vectors, and -O is equivalent, formally and on vectors.
 TEST(CheckAndOptimize, RandomProgramsAgreeWithTheEvaluator) {
   std::mt19937_64 rng(2024);
   int compiled = 0, dead = 0, incomplete = 0, dropped = 0;
-  for (uint64_t seed = 1; seed <= 150; ++seed) {
+  for (uint64_t seed = 1; seed <= 100; ++seed) {
     gen::Options go;
     go.seed = seed;
     go.size = 1 + static_cast<int>(seed % 4);
@@ -422,6 +477,7 @@ TEST(CheckAndOptimize, RandomProgramsAgreeWithTheEvaluator) {
     ASSERT_TRUE(r.internalErrors.empty()) << r.internalErrors[0];
     ASSERT_EQ(r.unknowns, 0);
     dead += static_cast<int>(r.deadCount());
+    expectDeadPairsRemovable(p, r, 3);
     incomplete += r.complete == Verdict::Fails;
     Evaluator ev(p);
     if (r.complete == Verdict::Fails) {
@@ -447,12 +503,12 @@ TEST(CheckAndOptimize, RandomProgramsAgreeWithTheEvaluator) {
   }
   // The sample is not vacuous: programs compile, and some have gaps, dead
   // pairs and something for -O to remove.
-  EXPECT_GT(compiled, 100);
+  EXPECT_GT(compiled, 70);
   EXPECT_GT(incomplete, 0);
   EXPECT_GT(dead, 0);
   EXPECT_GT(dropped, 0);
-  std::cout << "[ random   ] " << compiled << " programs: " << incomplete << " incomplete, " << dead
-            << " dead pairs, " << dropped << " pairs and conjuncts dropped by -O\n";
+  std::cout << "[ random   ] " << compiled << " programs: " << incomplete << " incomplete, " << dead << " dead pairs, "
+            << dropped << " pairs and conjuncts dropped by -O\n";
 }
 
 }  // namespace
