@@ -204,7 +204,7 @@ def svg_plot(series, ns, path):
         x = X(2 ** k)
         e.append(f'<line x1="{x:.1f}" y1="{T}" x2="{x:.1f}" y2="{H - B}" stroke="#ddd"/>')
         e.append(f'<text x="{x:.1f}" y="{H - B + 16}" text-anchor="middle">{2 ** k}</text>')
-    for k in range(0, int(math.ceil(y1)) + 1):
+    for k in range(0, int(math.floor(y1)) + 1):
         y = Y(2 ** k)
         e.append(f'<line x1="{L}" y1="{y:.1f}" x2="{W - R}" y2="{y:.1f}" stroke="#ddd"/>')
         e.append(f'<text x="{L - 6}" y="{y + 4:.1f}" text-anchor="end">{2 ** k}</text>')
@@ -261,10 +261,13 @@ def main():
     if len(sys.argv) != 4:
         sys.exit("usage: selector_report.py DATA_DIR OUT.md OUT.svg")
     data, md, svg = sys.argv[1:]
-    out, series, ns, tools = selector_section(data)
+    out, series, ns, _ = selector_section(data)
     out += examples_section(data)
+    tools = {}
+    for p in sorted(glob.glob(os.path.join(data, "*.json"))):
+        tools.update((load(p) or {}).get("tools", {}))
     if tools:
-        out += ["", "Tools: " + "; ".join(tools.values()) + "."]
+        out += ["", "Tools: " + "; ".join(tools[k] for k in sorted(tools)) + "."]
     with open(md + ".tmp", "w") as f:
         f.write("\n".join(out) + "\n")
     os.replace(md + ".tmp", md)

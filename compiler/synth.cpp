@@ -139,7 +139,8 @@ double readFmax(const std::string& reportPath, const std::string& logPath) {
   return f;
 }
 
-long inputBits(const std::vector<HdlPort>& ports, bool inputs) {
+// Data bits of the inputs (inputs = true) or of the outputs, clk and rst aside.
+long dataBits(const std::vector<HdlPort>& ports, bool inputs) {
   long n = 0;
   for (const HdlPort& p : ports)
     if (p.isInput == inputs && p.name != "clk" && p.name != "rst") n += p.width;
@@ -186,7 +187,7 @@ std::string wrapperVerilog(const std::string& module, const std::vector<HdlPort>
       if (!p.isInput) v += fmt::format("  assign {} = {};\n", p.name, q(p.name));
     return v + inst;
   }
-  long ni = inputBits(ports, true), no = inputBits(ports, false);
+  long ni = dataBits(ports, true), no = dataBits(ports, false);
   std::vector<std::string> ins, outs;
   for (const HdlPort& p : ports)
     if (p.name != "clk" && p.name != "rst") (p.isInput ? ins : outs).push_back(q(p.name));
@@ -508,7 +509,9 @@ std::vector<Row> buildRows(const Report& r) {
   for (size_t i = 0; i < r.options.seeds.size(); ++i)
     add(fmt::format("ice40.fmaxMHz.seed{}", r.options.seeds[i]), fmt::format("Fmax, seed {} (MHz)", r.options.seeds[i]),
         ice([i](const Ice40Result& x) { return i < x.seeds.size() ? x.seeds[i].fmaxMHz : 0.0; }));
-  add("ice40.fmaxMHz", fmt::format("Fmax, median of {} seeds (MHz)", r.options.seeds.size()),
+  add("ice40.fmaxMHz",
+      r.options.seeds.size() == 1 ? std::string("Fmax (MHz)")
+                                  : fmt::format("Fmax, median of {} seeds (MHz)", r.options.seeds.size()),
       ice([](const Ice40Result& x) { return x.fmaxMHz; }));
   return rows;
 }

@@ -53,12 +53,14 @@ cp "$TMP/dd/log/diff_drive.json" "$TMP/broken/"
 if cmp -s "$LOG" "$TMP/broken/diff_drive.v"; then
   fail "broken: the mutation did not apply"
 else
-  out=$("$GAPPS" equiv --verilog "$LIN" "$TMP/broken/diff_drive.v" 2>&1)
+  out=$("$GAPPS" equiv --verilog "$LIN" "$TMP/broken/diff_drive.v" -o "$TMP/w-broken" 2>&1)
   rc=$?
   [ $rc -eq 1 ] || fail "broken: exit $rc, want 1"
   echo "$out" | grep -q '^  core (combinational): NOT equivalent; counterexample:' || fail "broken: core not rejected"
   echo "$out" | grep -q '^  registered module: NOT equivalent; counterexample:' || fail "broken: registered not rejected"
-  echo "$out" | grep -q 'the two circuits differ' || fail "broken: verdict line"
+  echo "$out" | grep -q "the two circuits differ; scripts and logs kept in $TMP/w-broken" || fail "broken: verdict line"
+  [ -s "$TMP/w-broken/equiv_core.ys" ] && grep -q 'miter -equiv -flatten -make_assert' "$TMP/w-broken/equiv_core.ys" \
+    && grep -q 'sat -verify -prove-asserts -tempinduct' "$TMP/w-broken/equiv_registered.ys" || fail "broken: scripts kept"
   inputs=$(echo "$out" | sed -n 's/^  inputs: //p' | head -1)
   differs=$(echo "$out" | sed -n 's/^  differs: //p' | head -1)
   # e.g. "left_wheel: diff_drive.v -150, diff_drive.v -50" -> field, linear value, broken value
@@ -86,7 +88,7 @@ sed "s/error <= 1'b0;/error <= 1'b1;/" "$LOG" >"$TMP/reset/diff_drive.v"
 if cmp -s "$LOG" "$TMP/reset/diff_drive.v"; then
   fail "reset mutant: the mutation did not apply"
 else
-  out=$("$GAPPS" equiv --verilog "$LIN" "$TMP/reset/diff_drive.v" 2>&1)
+  out=$("$GAPPS" equiv --verilog "$LIN" "$TMP/reset/diff_drive.v" -o "$TMP/w-reset" 2>&1)
   rc=$?
   [ $rc -eq 1 ] || fail "reset mutant: exit $rc, want 1"
   echo "$out" | grep -q '^  core (combinational): proved equivalent' || fail "reset mutant: the core is unchanged and must be proved"
