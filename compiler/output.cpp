@@ -139,6 +139,12 @@ std::string writeFilesAtomically(const std::vector<OutputFile>& files) {
       cleanup();
       return fmt::format("cannot create directory '{}': {}", dir.string(), ec.message());
     }
+    // A target rename(2) cannot replace, found before anything is renamed: a
+    // failure in the commit phase would leave the first files new, the rest old.
+    if (fs::is_directory(path, ec)) {
+      cleanup();
+      return fmt::format("cannot write '{}': it is a directory", f.path);
+    }
     Pending p;
     p.target = f.path;
 #ifdef O_TMPFILE
@@ -149,7 +155,7 @@ std::string writeFilesAtomically(const std::vector<OutputFile>& files) {
       p.temp = tempName(f.path);
       p.fd = open(p.temp.c_str(), O_CREAT | O_EXCL | O_WRONLY | O_CLOEXEC, 0666);
       if (p.fd < 0) {
-        std::string err = sysError("write", p.temp);
+        std::string err = sysError("write", f.path);  // the user's name: the temporary is ours
         p.temp.clear();
         cleanup();
         return err;

@@ -35,7 +35,7 @@ namespace gapps::fuzz {
 // Cost of one input: O(kMaxPairs * depth of a derivation) at most.
 constexpr size_t kMaxPairs = 2000;
 constexpr int kMaxDepth = 32;
-constexpr size_t kMaxInput = 64 * 1024;
+constexpr size_t kMaxInput = 1024 * 1024;  // fuzzing itself uses -max_len=16384; replays may be larger
 
 [[noreturn]] inline void fail(const char* what, const std::string& detail) {
   std::fprintf(stderr, "gapps fuzz: invariant broken: %s\n%s\n", what, detail.c_str());

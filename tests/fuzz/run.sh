@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the libFuzzer target fuzz_compile (fuzz/fuzz_compile.cpp) for a while:
 # first every saved regression (tests/fuzz/regressions/*) once, then fuzzing
-# from the seeds (fuzz/corpus/, rules/, tests/golden/errors/) for SECONDS.
+# from the seeds (fuzz/corpus/, rules/, the regressions, tests/golden/errors/)
+# for SECONDS.
 # Fails (exit 1) on a crash, a sanitizer report (ASan, UBSan, a leak), an input
 # that runs past 10 s (-timeout), or one that needs more than 2 GB (-rss_limit_mb).
 # A failing input is saved under ARTIFACTS (printed); copy it into
@@ -38,7 +39,7 @@ if [ -e "${regs[0]}" ]; then
 fi
 
 # 2. Fuzzing. stdin is /dev/null: nothing may wait on a terminal.
-seeds=("$root/fuzz/corpus" "$root/rules")
+seeds=("$root/fuzz/corpus" "$root/rules" "$root/tests/fuzz/regressions")
 [ -d "$root/tests/golden/errors" ] && seeds+=("$root/tests/golden/errors")
 # The wall-clock guard is generous: libFuzzer itself stops at -max_total_time.
 timeout --signal=KILL $((seconds + 120)) "$fuzzer" \

@@ -20,6 +20,16 @@
 //       merged values are the user's functions, not equal to either side).
 //       For programs without prio, every pair whose condition is true is checked
 //       (weak satisfaction: ∀i. ci → ai ~> G), not only the chosen one.
+//   (c) exactness, by a second, concrete reading of §2.2 (Interp::offers): the
+//       actions the true pairs offer at the input are computed on values (cross
+//       products of values, user mergeability and merge evaluated, `prio` taking
+//       the first alternative that offers anything); `error` must be true exactly
+//       when nothing is offered, the chosen pair's action must be offered, and
+//       without prio the true pairs' actions must be exactly the offered ones.
+//       The dom of each prio alternative is taken from this, and cross-checked
+//       against the alternative compiled as a program of its own.
+//       (Leads-to alone is soundness: a reducer that offers too little, e.g. one
+//       whose De Morgan turns (not (and A B)) into (and ¬A ¬B), still passes (a).)
 //   (b) `error` is true exactly when no pair's condition is true, `pair` is the
 //       first true one and the outputs are its action stored into the fields:
 //       every condition and action is evaluated again by a direct recursive walk
@@ -30,7 +40,8 @@
 // ranging over small finite sets (so "some grounding" is an enumeration).
 //
 // Cost: programs x inputs x the size of the expanded goal tree; about 10 s in a
-// Release build. Sanitizer and Debug builds run a tenth of the programs.
+// Release build on a loaded 2-core machine. Sanitizer and Debug builds run a
+// tenth of the programs.
 // GAPPS_PROPERTY_PROGRAMS=N overrides the number of programs, GAPPS_PROPERTY_SEED
 // the first seed (program i has seed SEED+i and size 1 + i % 6: reproduce one with
 // `gapps-gen --seed S --size N`).
@@ -51,9 +62,9 @@ using namespace gapps;
 namespace gen = gapps::gen;
 
 #if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
-constexpr int kDefaultPrograms = 40;
+constexpr int kDefaultPrograms = 100;
 #else
-constexpr int kDefaultPrograms = 400;
+constexpr int kDefaultPrograms = 1000;
 #endif
 constexpr int kInputsPerProgram = 40;
 
