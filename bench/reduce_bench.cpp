@@ -1,13 +1,18 @@
-// gapps_reduce_bench: times compile + reduce of one program in-process.
+// gapps_reduce_bench: times the front end and the reduction of one program in-process.
 //
 //   gapps_reduce_bench FILE [--runs N]
 //
-// The file is read once; each run compiles the text from memory (front end,
-// reduction, Rex lowering: everything `gapps reduce` does but printing), so the
-// figure excludes process start-up, file I/O and output. Prints one line:
-//   pairs=P dag_nodes=D rules=R runs=N median_s=T min_s=T max_s=T
+// The file is read once; each run checks the text from memory (reader and front
+// end: loadModuleText) and reduces it (goal reduction, Rex lowering, dropping
+// false pairs: reduce()), timing the two phases apart, so that the figures
+// exclude process start-up, file I/O and printing. Prints one line of medians:
+//   pairs=P dag_nodes=D rules=R runs=N frontend_s=T reduce_s=T total_s=T reduce_cpu_s=T total_cpu_s=T
+//   reduce_min_s=T reduce_max_s=T
+// (wall-clock seconds, and CPU seconds of the process for the same phases).
 // Exit codes: 0 ok, 1 the program does not compile, 2 bad usage.
 #include <CLI/CLI.hpp>
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -16,8 +21,25 @@
 
 #include "compile.h"
 
+namespace {
+
+// CPU time of this process: less disturbed than wall time by other jobs on a
+// shared machine (the benchmark is single-threaded).
+double cpuSeconds() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
-  CLI::App app{"gapps_reduce_bench: times compile+reduce of a Gapps program in-process (median of N runs)"};
+  CLI::App app{"gapps_reduce_bench: times the front end and the reduction of a Gapps program (median of N runs)"};
   std::string file;
   int runs = 5;
   app.add_option("FILE", file, "the .gapps program")->required()->check(CLI::ExistingFile);
@@ -35,24 +57,46 @@ int main(int argc, char** argv) {
   ss << in.rdbuf();
   const std::string text = ss.str();
 
-  std::vector<double> secs;
+  using Clock = std::chrono::steady_clock;
+  auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
+  std::vector<double> front, red, total, redCpu, totalCpu;
   size_t pairs = 0, nodes = 0, rules = 0;
   for (int r = 0; r < runs; ++r) {
-    auto t0 = std::chrono::steady_clock::now();
-    auto c = gapps::compileText(file, text, {});
-    auto t1 = std::chrono::steady_clock::now();
-    if (!c->ok()) {
-      std::cerr << c->diags.render();
+    gapps::SourceManager sm;
+    gapps::DiagEngine diags(sm);
+    gapps::SExprArena sexprs;
+    gapps::TermArena terms;
+    double c0 = cpuSeconds();
+    auto t0 = Clock::now();
+    gapps::Module m = gapps::loadModuleText(file, text, sm, sexprs, terms, diags);
+    auto t1 = Clock::now();
+    double c1 = cpuSeconds();
+    if (diags.hasErrors()) {
+      std::cerr << diags.render();
       return 1;
     }
-    secs.push_back(std::chrono::duration<double>(t1 - t0).count());
-    pairs = c->program->pairs.size();
-    nodes = c->program->dag.size();
-    rules = c->module->rules.size() + c->module->conjRules.size();
-    // The Compilation is destroyed outside the timed region.
+    auto mod = std::make_shared<const gapps::Module>(std::move(m));
+    std::unique_ptr<gapps::Program> prog = gapps::reduce(mod, terms, diags, gapps::ReduceOptions{});
+    auto t2 = Clock::now();
+    double c2 = cpuSeconds();
+    if (diags.hasErrors()) {
+      std::cerr << diags.render();
+      return 1;
+    }
+    front.push_back(secs(t0, t1));
+    red.push_back(secs(t1, t2));
+    total.push_back(secs(t0, t2));
+    redCpu.push_back(c2 - c1);
+    totalCpu.push_back(c2 - c0);
+    pairs = prog->pairs.size();
+    nodes = prog->dag.size();
+    rules = mod->rules.size() + mod->conjRules.size();
+    // Everything is destroyed outside the timed region.
   }
-  std::sort(secs.begin(), secs.end());
   std::cout << "pairs=" << pairs << " dag_nodes=" << nodes << " rules=" << rules << " runs=" << runs
-            << " median_s=" << secs[secs.size() / 2] << " min_s=" << secs.front() << " max_s=" << secs.back() << "\n";
+            << " frontend_s=" << median(front) << " reduce_s=" << median(red) << " total_s=" << median(total)
+            << " reduce_cpu_s=" << median(redCpu) << " total_cpu_s=" << median(totalCpu)
+            << " reduce_min_s=" << *std::min_element(red.begin(), red.end())
+            << " reduce_max_s=" << *std::max_element(red.begin(), red.end()) << "\n";
   return 0;
 }

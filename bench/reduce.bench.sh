@@ -1,0 +1,95 @@
+#!/usr/bin/env bash
+# Reduction benchmark (issue 2, "Performance"): time and peak memory of the
+# reduction against the number of pairs produced, for the three generated kinds
+# of large rule sets (tests/gen: many rules, deep chains of rule applications,
+# wide conjunctions), at sizes a 10x step apart up to and beyond 100,000 pairs.
+#
+#   bench/reduce.bench.sh BUILD_DIR OUTPUT_SECTION.md
+#
+# Times come from BUILD_DIR/gapps_reduce_bench (in-process, median of RUNS runs,
+# the front end and the reduction timed apart, wall and CPU time); peak memory
+# from /usr/bin/time -v (one run); and one callgrind instruction count (Ir, the
+# repeatable figure on a shared machine) for a mid-size case, if valgrind is
+# installed. SIZES and RUNS may be set in the environment.
+set -euo pipefail
+build=${1:?usage: reduce.bench.sh BUILD_DIR OUTPUT.md}
+out=${2:?usage: reduce.bench.sh BUILD_DIR OUTPUT.md}
+gen=$build/gapps-gen
+bench=$build/gapps_reduce_bench
+for t in "$gen" "$bench"; do
+  [ -x "$t" ] || { echo "reduce.bench.sh: $t is missing (build first)" >&2; exit 2; }
+done
+SIZES=${SIZES:-"1000 10000 100000"}
+RUNS=${RUNS:-3}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+field() { sed -n "s/.*\b$1=\([^ ]*\).*/\1/p" <<<"$2"; }
+
+rows=""
+declare -A red cpu pairs
+for kind in bench-rules bench-deep bench-wide; do
+  for n in $SIZES; do
+    f=$tmp/$kind-$n.gapps
+    "$gen" --seed 1 --size "$n" --kind "$kind" -o "$f"
+    line=$("$bench" "$f" --runs "$RUNS")
+    rss=$(/usr/bin/time -v "$bench" "$f" --runs 1 2>&1 >/dev/null | sed -n 's/.*Maximum resident set size (kbytes): //p')
+    p=$(field pairs "$line"); r=$(field reduce_s "$line"); c=$(field reduce_cpu_s "$line")
+    fe=$(field frontend_s "$line"); tc=$(field total_cpu_s "$line"); rules=$(field rules "$line")
+    red[$kind,$n]=$r; cpu[$kind,$n]=$c; pairs[$kind,$n]=$p
+    us=$(awk -v c="$c" -v p="$p" 'BEGIN { printf "%.2f", c * 1e6 / p }')
+    rows+="| $kind | $n | $rules | $p | $fe | $r | $c | $us | $tc | $((rss / 1024)) |"$'\n'
+    echo "reduce.bench: $kind size $n: $line rss_kb=$rss" >&2
+  done
+done
+
+# The ratio across each 10x step, on CPU time (less disturbed by other jobs).
+ratios=""
+verdict=""
+set -- $SIZES
+for kind in bench-rules bench-deep bench-wide; do
+  prev=""
+  for n in $SIZES; do
+    if [ -n "$prev" ]; then
+      ratios+="| $kind | ${pairs[$kind,$prev]} -> ${pairs[$kind,$n]} | $(awk -v a="${pairs[$kind,$prev]}" -v b="${pairs[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') | $(awk -v a="${cpu[$kind,$prev]}" -v b="${cpu[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') |"$'\n'
+    fi
+    prev=$n
+  done
+  for n in $SIZES; do
+    if [ "${pairs[$kind,$n]}" -ge 100000 ]; then
+      ok=$(awk -v c="${cpu[$kind,$n]}" 'BEGIN { print (c < 1.0) ? "yes" : "no" }')
+      verdict+="- $kind, ${pairs[$kind,$n]} pairs: reduction ${cpu[$kind,$n]} s CPU (${red[$kind,$n]} s wall): under 1 s: **$ok**"$'\n'
+    fi
+  done
+done
+
+ir=""
+if command -v valgrind >/dev/null; then
+  f=$tmp/cg.gapps
+  "$gen" --seed 1 --size 10000 --kind bench-rules -o "$f"
+  irline=$(valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" "$bench" "$f" --runs 1 2>&1 | sed -n 's/.*I *refs: *//p')
+  ir="Callgrind, \`gapps-gen --seed 1 --size 10000 --kind bench-rules\` (front end and reduction, one run, the whole process): **$irline instructions** (Ir)."
+fi
+
+{
+  echo "## Reduction (bench/reduce.bench.sh)"
+  echo
+  echo "Generated programs (\`gapps-gen --kind K --size N --seed 1\`): bench-rules has many rules (an \`or\` tree over N/2 leaf rules of two pairs, distinct functors, defrex dispatch, Rex parameters); bench-deep has chains of 100 nested rule applications, two pairs per level (a pair's condition has up to 100 conjuncts); bench-wide has conjunctions of 24 goals over 12 fields, four pairs each. Front end and reduction are timed in-process by \`gapps_reduce_bench\` (median of $RUNS runs); CPU time is the figure to compare, as the machine is shared; peak memory is the whole process's, from \`/usr/bin/time -v\`."
+  echo
+  echo "| kind | size | rules | pairs | front end (s, wall) | reduce (s, wall) | reduce (s, CPU) | reduce (µs CPU/pair) | front end + reduce (s, CPU) | peak RSS (MiB) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
+  printf "%s" "$rows"
+  echo
+  echo "Growth across each 10x step (reduction CPU time; 10 is linear):"
+  echo
+  echo "| kind | pairs | pairs ratio | time ratio |"
+  echo "|---|---|---|---|"
+  printf "%s" "$ratios"
+  echo
+  echo "The 100,000-pair programs:"
+  echo
+  printf "%s" "$verdict"
+  echo
+  [ -n "$ir" ] && echo "$ir"
+} > "$out"
+echo "reduce.bench: wrote $out" >&2
