@@ -295,7 +295,7 @@ w blow_or.gapps "$D
 bounded "a 1100 x 1100 cross product" 20 600 blow_or.gapps:5:11 "grows past 1000000 pairs" blow_or.gapps
 
 # ---- garbage, devices, directories, missing files ---------------------------
-cp "$gapps" garbage.gapps
+head -c 1000000 "$gapps" > garbage.gapps  # (a sanitizer build is past the 64 MiB input limit)
 bad "binary garbage (an ELF file)" garbage.gapps:1:1 "unexpected byte 0x7f" garbage.gapps
 printf '\0\0\0\0(top-goal\0)' > nul.gapps
 bad "NUL bytes" nul.gapps:1:1 "unexpected byte 0x00" nul.gapps
