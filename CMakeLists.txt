@@ -26,12 +26,15 @@ find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
+# Abseil's flat hash maps: the reduction's caches and memo hold millions of entries;
+# std::unordered_map's node per entry was a malloc each and a cache miss per lookup.
+find_package(absl REQUIRED)
 
 # The compiler as a library: the driver, the tests and the co-simulation harness link it.
 file(GLOB GAPPS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/compiler/*.cpp)
 add_library(gapps_core STATIC ${GAPPS_CORE_SOURCES})
 target_include_directories(gapps_core PUBLIC ${CMAKE_SOURCE_DIR}/compiler)
-target_link_libraries(gapps_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(gapps_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json absl::flat_hash_map absl::flat_hash_set absl::hash)
 # Z3 (Debian libz3-dev) decides `gapps check` and `-O`; only smt/check/optimize use its headers.
 find_library(Z3_LIB z3 REQUIRED)
 find_path(Z3_INCLUDE_DIR z3++.h REQUIRED)

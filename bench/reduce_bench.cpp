@@ -6,7 +6,7 @@
 // end: loadModuleText) and reduces it (goal reduction, Rex lowering, dropping
 // false pairs: reduce()), timing the two phases apart, so that the figures
 // exclude process start-up, file I/O and printing. Prints one line of medians:
-//   pairs=P dag_nodes=D rules=R runs=N frontend_s=T reduce_s=T total_s=T reduce_cpu_s=T total_cpu_s=T
+//   pairs=P dag_nodes=D terms=T rules=R runs=N frontend_s=T reduce_s=T total_s=T reduce_cpu_s=T total_cpu_s=T
 //   reduce_min_s=T reduce_max_s=T
 // (wall-clock seconds, and CPU seconds of the process for the same phases).
 // Exit codes: 0 ok, 1 the program does not compile, 2 bad usage.
@@ -60,7 +60,7 @@ int main(int argc, char** argv) {
   using Clock = std::chrono::steady_clock;
   auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
   std::vector<double> front, red, total, redCpu, totalCpu;
-  size_t pairs = 0, nodes = 0, rules = 0;
+  size_t pairs = 0, nodes = 0, rules = 0, termCount = 0;
   for (int r = 0; r < runs; ++r) {
     gapps::SourceManager sm;
     gapps::DiagEngine diags(sm);
@@ -91,9 +91,10 @@ int main(int argc, char** argv) {
     pairs = prog->pairs.size();
     nodes = prog->dag.size();
     rules = mod->rules.size() + mod->conjRules.size();
+    termCount = terms.termCount();
     // Everything is destroyed outside the timed region.
   }
-  std::cout << "pairs=" << pairs << " dag_nodes=" << nodes << " rules=" << rules << " runs=" << runs
+  std::cout << "pairs=" << pairs << " dag_nodes=" << nodes << " terms=" << termCount << " rules=" << rules << " runs=" << runs
             << " frontend_s=" << median(front) << " reduce_s=" << median(red) << " total_s=" << median(total)
             << " reduce_cpu_s=" << median(redCpu) << " total_cpu_s=" << median(totalCpu)
             << " reduce_min_s=" << *std::min_element(red.begin(), red.end())

@@ -19,6 +19,8 @@
 #include <algorithm>
 #include <unordered_set>
 
+#include <absl/container/flat_hash_set.h>
+
 namespace gapps {
 
 namespace {
@@ -72,30 +74,30 @@ ValueType ValueType::declared(int width, bool isSigned) {
   return t;
 }
 
-size_t ExprDag::KeyHash::operator()(const Key& k) const {
+size_t ExprDag::KeyHash::operator()(const KeyView& k) const {
   uint64_t h = static_cast<uint64_t>(k.op) * 0x9e3779b97f4a7c15ULL;
   h ^= static_cast<uint64_t>(k.value) + (h << 6) + (h >> 2);
   h ^= static_cast<uint64_t>(k.value >> 64) + (h << 6) + (h >> 2);
-  for (NodeId a : k.args) h ^= static_cast<uint64_t>(a) + 0x9e3779b9 + (h << 6) + (h >> 2);
+  for (size_t i = 0; i < k.n; ++i) h ^= static_cast<uint64_t>(k.args[i]) + 0x9e3779b9 + (h << 6) + (h >> 2);
   return h;
 }
 
 NodeId ExprDag::intern(Node&& n) {
-  Key key{n.op, n.args, n.value};
-  if (n.op == Op::Const)
-    key.args = n.type.kind == VType::Bool ? std::vector<NodeId>{kTagBool}
-               : n.type.kind == VType::Str ? std::vector<NodeId>{kTagStr}
-                                           : std::vector<NodeId>{};
-  auto it = table_.find(key);
+  // A constant's key tells its kind apart by a tag operand (a bool 1, an int 1
+  // and a string id 1 are three nodes).
+  NodeId tag = n.type.kind == VType::Bool ? kTagBool : kTagStr;
+  KeyView view{n.op, n.args.data(), n.args.size(), n.value};
+  if (n.op == Op::Const) view = {n.op, &tag, n.type.kind == VType::Int ? size_t{0} : size_t{1}, n.value};
+  auto it = table_.find(view);
   if (it != table_.end()) return it->second;
   NodeId id = static_cast<NodeId>(nodes_.size());
+  table_.emplace(Key{view.op, std::vector<NodeId>(view.args, view.args + view.n), view.value}, id);
   nodes_.push_back(std::move(n));
-  table_.emplace(std::move(key), id);
   return id;
 }
 
-NodeId ExprDag::lookup(Op op, const std::vector<NodeId>& args, i128 value) const {
-  auto it = table_.find(Key{op, args, value});
+NodeId ExprDag::lookup(Op op, const NodeId* args, size_t n, i128 value) const {
+  auto it = table_.find(KeyView{op, args, n, value});
   return it == table_.end() ? kNoNode : it->second;
 }
 
@@ -162,18 +164,26 @@ NodeId ExprDag::complementOf(NodeId a) const {
   const Node& n = nodes_[a];
   switch (n.op) {
     case Op::Not: return n.args[0];
-    case Op::Eq: return lookup(Op::Ne, n.args, 0);
-    case Op::Ne: return lookup(Op::Eq, n.args, 0);
-    case Op::Lt: return lookup(Op::Le, {n.args[1], n.args[0]}, 0);
-    case Op::Le: return lookup(Op::Lt, {n.args[1], n.args[0]}, 0);
-    default: return lookup(Op::Not, {a}, 0);
+    case Op::Eq: return lookup(Op::Ne, n.args.data(), n.args.size(), 0);
+    case Op::Ne: return lookup(Op::Eq, n.args.data(), n.args.size(), 0);
+    case Op::Lt: {
+      const NodeId sw[2] = {n.args[1], n.args[0]};
+      return lookup(Op::Le, sw, 2, 0);
+    }
+    case Op::Le: {
+      const NodeId sw[2] = {n.args[1], n.args[0]};
+      return lookup(Op::Lt, sw, 2, 0);
+    }
+    default: return lookup(Op::Not, &a, 1, 0);
   }
 }
 
 NodeId ExprDag::makeBoolNary(Op op, std::vector<NodeId> args) {
   const bool isAnd = op == Op::And;
   std::vector<NodeId> flat;
-  std::unordered_set<NodeId> seen;
+  flat.reserve(args.size());
+  absl::flat_hash_set<NodeId> seen;
+  seen.reserve(args.size());
   // Absorbing element: false for and, true for or.
   auto absorbing = [&](NodeId x) { return isAnd ? isFalse(x) : isTrue(x); };
   auto identity = [&](NodeId x) { return isAnd ? isTrue(x) : isFalse(x); };

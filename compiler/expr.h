@@ -14,10 +14,13 @@
 // needs more than 64 bits is refused with a message.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <unordered_map>
 #include <vector>
+
+#include <absl/container/flat_hash_map.h>
 
 #include "int128.h"
 
@@ -97,21 +100,41 @@ public:
 
 private:
   NodeId intern(Node&& n);
-  NodeId lookup(Op op, const std::vector<NodeId>& args, i128 value) const;
+  NodeId lookup(Op op, const NodeId* args, size_t n, i128 value) const;
   NodeId complementOf(NodeId a) const;
   NodeId makeBoolNary(Op op, std::vector<NodeId> args);
 
+  // The hash-consing table. A key is looked up as a KeyView over the caller's
+  // operands (heterogeneous lookup), so that a lookup, which the simplifier makes
+  // for every conjunct of every condition (complementOf), allocates nothing.
+  struct KeyView {
+    Op op;
+    const NodeId* args;
+    size_t n;
+    i128 value;
+  };
   struct Key {
     Op op;
     std::vector<NodeId> args;
     i128 value;
-    bool operator==(const Key& o) const { return op == o.op && value == o.value && args == o.args; }
+    KeyView view() const { return {op, args.data(), args.size(), value}; }
   };
   struct KeyHash {
-    size_t operator()(const Key& k) const;
+    using is_transparent = void;
+    size_t operator()(const KeyView& k) const;
+    size_t operator()(const Key& k) const { return (*this)(k.view()); }
+  };
+  struct KeyEq {
+    using is_transparent = void;
+    static bool same(const KeyView& a, const KeyView& b) {
+      return a.op == b.op && a.value == b.value && a.n == b.n && std::equal(a.args, a.args + a.n, b.args);
+    }
+    bool operator()(const Key& a, const Key& b) const { return same(a.view(), b.view()); }
+    bool operator()(const Key& a, const KeyView& b) const { return same(a.view(), b); }
+    bool operator()(const KeyView& a, const Key& b) const { return same(a, b.view()); }
   };
   std::vector<Node> nodes_;
-  std::unordered_map<Key, NodeId, KeyHash> table_;
+  absl::flat_hash_map<Key, NodeId, KeyHash, KeyEq> table_;
   std::vector<std::string> strings_;
   std::unordered_map<std::string, i128> stringIds_;
   int inputs_ = 0;

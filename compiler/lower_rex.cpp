@@ -30,11 +30,14 @@ std::string RexLowering::typeName(NodeId n) const {
   return "?";
 }
 
-bool RexLowering::expectKind(const Term* at, NodeId n, VType kind, const char* what) {
+bool RexLowering::expectKind(const Term* at, NodeId n, VType kind, const char* what, const std::string* op) {
   if (n == kNoNode) return false;
   if (dag_.node(n).type.kind == kind) return true;
   const char* want = kind == VType::Bool ? "bool" : kind == VType::Int ? "an integer" : "a string";
-  diags_.error(at->loc, fmt::format("{} must be {}, but '{}' is {}", what, want, toString(at), typeName(n)),
+  // `what` names the operator by a {} only now: formatting it for every operand
+  // that type-checks was a tenth of the lowering's time.
+  std::string w = op ? fmt::format(fmt::runtime(what), *op) : std::string(what);
+  diags_.error(at->loc, fmt::format("{} must be {}, but '{}' is {}", w, want, toString(at), typeName(n)),
                callChain_);
   return false;
 }
@@ -108,18 +111,20 @@ NodeId RexLowering::lowerUncached(const Term* t) {
     case TermKind::List: break;
   }
   const std::string& op = t->head();
-  const std::vector<const Term*>& k = t->kids;
+  const TermList& k = t->kids;
   size_t argc = k.size() - 1;
   auto ints = [&](size_t from) {
     std::vector<NodeId> v;
+    v.reserve(k.size() - from);
     for (size_t i = from; i < k.size(); ++i) {
       NodeId n = lower(k[i]);
-      v.push_back(expectKind(k[i], n, VType::Int, fmt::format("an operand of '{}'", op).c_str()) ? n : kNoNode);
+      v.push_back(expectKind(k[i], n, VType::Int, "an operand of '{}'", &op) ? n : kNoNode);
     }
     return v;
   };
   auto bools = [&](size_t from) {
     std::vector<NodeId> v;
+    v.reserve(k.size() - from);
     for (size_t i = from; i < k.size(); ++i) {
       NodeId n = lowerBool(k[i]);
       v.push_back(n);
@@ -149,7 +154,7 @@ NodeId RexLowering::lowerUncached(const Term* t) {
   if (op == "bitnot") return make(t, Op::BitNot, ints(1));
   if (op == "shl" || op == "shr") {
     NodeId a = lower(k[1]);
-    if (!expectKind(k[1], a, VType::Int, fmt::format("the operand of '{}'", op).c_str())) return kNoNode;
+    if (!expectKind(k[1], a, VType::Int, "the operand of '{}'", &op)) return kNoNode;
     if (k[2]->kind != TermKind::Int || k[2]->ival < 0 || k[2]->ival > 64) {
       diags_.error(k[2]->loc, fmt::format("the shift of '{}' must be a constant from 0 to 64, found '{}'", op,
                                           toString(k[2])),

@@ -9,6 +9,8 @@
 
 #include <unordered_map>
 
+#include <absl/container/flat_hash_map.h>
+
 #include "expr.h"
 #include "module.h"
 
@@ -32,15 +34,15 @@ private:
   NodeId call(const Term* t);
   NodeId make(const Term* at, Op op, std::vector<NodeId> args, int k = 0);
   std::string typeName(NodeId n) const;
-  bool expectKind(const Term* at, NodeId n, VType kind, const char* what);
+  bool expectKind(const Term* at, NodeId n, VType kind, const char* what, const std::string* op = nullptr);
 
   const Module& mod_;
   ExprDag& dag_;
   TermArena& terms_;
   DiagEngine& diags_;
   std::vector<NodeId> inputNodes_;
-  std::unordered_map<const Term*, NodeId> byPtr_;
-  std::unordered_map<const Term*, NodeId, TermHash, TermEq> byValue_;
+  absl::flat_hash_map<const Term*, NodeId> byPtr_;
+  absl::flat_hash_map<const Term*, NodeId, TermHash, TermEq> byValue_;
   std::unordered_map<std::string, Loc> stringLocs_;
   std::vector<std::pair<Loc, std::string>> callChain_;  // defrex expansions in progress
   int nesting_ = 0;                                      // lower() calls in progress

@@ -34,12 +34,15 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <deque>
 #include <iterator>
 #include <optional>
 #include <unordered_map>
 #include <unordered_set>
 
+#include <absl/container/flat_hash_map.h>
+#include <absl/container/flat_hash_set.h>
+
+#include "arena.h"
 #include "lower_rex.h"
 
 namespace gapps {
@@ -53,7 +56,8 @@ struct CondNode {
   const Term* term = nullptr;  // Leaf
   const CondNode* a = nullptr;
   const CondNode* b = nullptr;
-  std::vector<const CondNode*> dom;  // Guard: ¬(dom[0] ∨ dom[1] ∨ ..)
+  const CondNode* const* dom = nullptr;  // Guard: ¬(dom[0] ∨ .. ∨ dom[ndom-1])
+  size_t ndom = 0;
 };
 
 struct OriginRec {
@@ -62,10 +66,12 @@ struct OriginRec {
   Loc formLoc;
 };
 
+// Plain data, copied freely (a memoized goal's pairs are copied at each use):
+// `act` is an immutable array of one term (or nullptr, ⊥) per field, in actArena_.
 struct RawPair {
   Env env;
   const CondNode* cond;
-  std::vector<const Term*> act;
+  const Term* const* act;
   const OriginRec* origin;
 };
 using Pairs = std::vector<RawPair>;
@@ -95,6 +101,8 @@ public:
     trueNode_ = node(CondNode{});
     notSym_ = terms_.sym("not", Loc{});
     eqSym_ = terms_.sym("=", Loc{});
+    for (size_t i = 0; i < kFormCount; ++i) formNames_[i] = terms_.intern(kFormText[i]);
+    maintName_ = formNames_[static_cast<size_t>(Form::Maint)];
     terms_.enableGrowthChecks();  // from here on terms are built by substitution: term.h
     buildRuleIndex();
   }
@@ -108,35 +116,63 @@ public:
   // goal tried every rule: O(goals x rules), quadratic in the program. Building
   // it is O(rules x distinct keys) at worst, O(rules) in the usual case of few
   // variable patterns; lists keep source order.
-  static std::optional<std::string> patternKey(bool maint, const Term* t, Env env) {
+  // The key: kind (with ach/maint), then the symbol or string (interned, so its
+  // address names it), the integer, or the list's length and head symbol. A list
+  // whose head is neither a symbol nor a variable gets no key (its rule is tried
+  // on every goal), which is rare and only slower. O(1), no allocation.
+  struct PatKey {
+    int kind = 0;
+    const std::string* name = nullptr;
+    i128 ival = 0;
+    size_t len = 0;
+    bool operator==(const PatKey& o) const {
+      return kind == o.kind && name == o.name && ival == o.ival && len == o.len;
+    }
+  };
+  struct PatKeyHash {
+    size_t operator()(const PatKey& k) const {
+      size_t h = std::hash<const void*>()(k.name) ^ (static_cast<size_t>(k.kind) * 0x9e3779b97f4a7c15ULL);
+      h ^= std::hash<uint64_t>()(static_cast<uint64_t>(k.ival)) + (h << 6) + (h >> 2);
+      return h ^ (k.len * 0x100000001b3ULL);
+    }
+  };
+  static std::optional<PatKey> patternKey(bool maint, const Term* t, Env env) {
     t = TermArena::walk(t, env);
-    std::string k = maint ? "m" : "a";
+    PatKey k;
+    k.kind = (maint ? 8 : 0) + static_cast<int>(t->kind);
     switch (t->kind) {
       case TermKind::Var: return std::nullopt;
-      case TermKind::Sym: return k + "s" + *t->name;
-      case TermKind::Str: return k + "t" + *t->name;
-      case TermKind::Int: return k + "i" + toString(t->ival);
+      case TermKind::Sym:
+      case TermKind::Str: k.name = t->name; return k;
+      case TermKind::Int: k.ival = t->ival; return k;
       case TermKind::List: {
-        k += "l" + std::to_string(t->size());
+        k.len = t->size();
         if (t->size() == 0) return k;
         const Term* h = TermArena::walk(t->kids[0], env);
-        if (h->kind == TermKind::Var) return std::nullopt;
-        if (h->kind == TermKind::Sym) return k + ":" + *h->name;
-        return k + ":" + toString(h);
+        if (h->kind != TermKind::Sym) return std::nullopt;
+        k.name = h->name;
+        return k;
       }
     }
     return std::nullopt;
   }
   void buildRuleIndex() {
-    std::unordered_map<std::string, std::vector<size_t>> byKey;
+    std::unordered_map<PatKey, std::vector<size_t>, PatKeyHash> byKey;
+    std::vector<PatKey> order;  // keys in order of first appearance: a deterministic build
     for (size_t i = 0; i < mod_.rules.size(); ++i) {
       const GoalHead& h = mod_.rules[i].heads[0];
       auto k = patternKey(h.maint, h.pattern, nullptr);
-      if (k) byKey[*k].push_back(i);
-      else wildRules_.push_back(i);
+      if (k) {
+        auto& v = byKey[*k];
+        if (v.empty()) order.push_back(*k);
+        v.push_back(i);
+      } else {
+        wildRules_.push_back(i);
+      }
       allRules_.push_back(i);
     }
-    for (auto& [k, v] : byKey) {
+    for (const PatKey& k : order) {
+      const std::vector<size_t>& v = byKey[k];
       std::vector<size_t> merged;
       std::merge(v.begin(), v.end(), wildRules_.begin(), wildRules_.end(), std::back_inserter(merged));
       ruleIndex_.emplace(k, std::move(merged));
@@ -144,7 +180,7 @@ public:
   }
   // The rules that may match goal g (ach/maint PAT ARGS), in source order.
   const std::vector<size_t>& candidateRules(const Term* g, Env env) const {
-    auto k = patternKey(g->head() == "maint", g->kids[1], env);
+    auto k = patternKey(g->kids[0]->name == maintName_, g->kids[1], env);
     if (!k) return allRules_;
     auto it = ruleIndex_.find(*k);
     return it == ruleIndex_.end() ? wildRules_ : it->second;
@@ -166,8 +202,7 @@ private:
   // ---- building blocks -----------------------------------------------------
 
   const CondNode* node(CondNode n) {
-    nodes_.push_back(std::move(n));
-    return &nodes_.back();
+    return nodes_.make(n);
   }
   const CondNode* leaf(const Term* t) {
     CondNode n;
@@ -187,12 +222,13 @@ private:
     n.ground = a->ground && b->ground;
     return node(std::move(n));
   }
-  const CondNode* guard(std::vector<const CondNode*> dom) {
+  const CondNode* guard(const std::vector<const CondNode*>& dom) {
     CondNode n;
     n.kind = CondNode::Guard;
     n.ground = true;
     for (const CondNode* d : dom) n.ground = n.ground && d->ground;
-    n.dom = std::move(dom);
+    n.dom = domArena_.copy(dom.data(), dom.size());
+    n.ndom = dom.size();
     return node(std::move(n));
   }
   // The condition tree with every leaf resolved under env; ground parts shared.
@@ -215,17 +251,16 @@ private:
       }
       case CondNode::Guard: {
         std::vector<const CondNode*> d;
-        for (const CondNode* x : c->dom) d.push_back(subst(x, env));
-        return guard(std::move(d));
+        for (size_t i = 0; i < c->ndom; ++i) d.push_back(subst(c->dom[i], env));
+        return guard(d);
       }
     }
     return c;
   }
   const OriginRec* origin(Loc formLoc) {
-    origins_.push_back({ctx_.goal, ctx_.ruleLoc, formLoc});
-    return &origins_.back();
+    return origins_.make(OriginRec{ctx_.goal, ctx_.ruleLoc, formLoc});
   }
-  std::vector<std::pair<Loc, std::string>> chainNotes() const {
+  std::vector<std::pair<Loc, std::string>> chainNotes() {
     std::vector<std::pair<Loc, std::string>> notes;
     size_t n = chain_.size();
     for (size_t k = 0; k < n; ++k) {
@@ -235,7 +270,8 @@ private:
         k = n - 8 - 1;
         continue;
       }
-      notes.push_back({chain_[i].loc, fmt::format("while reducing '{}'", chain_[i].text)});
+      const Term* goal = terms_.resolve(chain_[i].goal, chain_[i].env);
+      notes.push_back({chain_[i].loc, fmt::format("while reducing '{}'", shortText(goal))});
     }
     return notes;
   }
@@ -264,24 +300,40 @@ private:
   // A goal as the user wrote it: (ach P) for an ach with no Rex arguments.
   // `limit`: the text may stop once it is longer (shortText), so that naming a
   // deep goal costs O(limit), not O(size of the goal).
-  static std::string goalText(const Term* g, size_t limit = SIZE_MAX) {
+  std::string goalText(const Term* g, size_t limit = SIZE_MAX) const {
     if (g->kind != TermKind::List) return toString(g, limit);
+    const Form f = formOf(g);
     const std::string& h = g->head();
-    if ((h == "ach" || h == "maint") && g->size() == 3 && g->kids[2]->size() == 0)
+    if ((f == Form::Ach || f == Form::Maint) && g->size() == 3 && g->kids[2]->size() == 0)
       return "(" + h + " " + toString(g->kids[1], limit) + ")";
-    if (h == "and" || h == "or" || h == "not" || h == "prio" || h == "prio-and") {
+    if (f == Form::And || f == Form::Or || f == Form::Not || f == Form::Prio || f == Form::PrioAnd) {
       std::string s = "(" + h;
       for (size_t i = 1; i < g->size() && s.size() <= limit; ++i) s += " " + goalText(g->kids[i], limit);
       return s + ")";
     }
     return toString(g, limit);
   }
-  static std::string shortText(const Term* g) {
+  std::string shortText(const Term* g) const {
     std::string s = goalText(g, 121);
     if (s.size() > 120) s = s.substr(0, 117) + "...";
     return s;
   }
   const Term* mk(std::vector<const Term*> kids, Loc loc) { return terms_.list(std::move(kids), loc); }
+
+  // The goal form of g, by the address of its interned head symbol: eval()
+  // dispatches on every goal of every derivation, and string compares there
+  // were a measurable share of the reduction.
+  enum class Form { Do, And, Or, Not, If, Ach, Maint, Prio, PrioAnd, Empty, Other };
+  static constexpr size_t kFormCount = 10;
+  static constexpr const char* kFormText[kFormCount] = {"do",   "and",   "or",   "not",      "if",
+                                                        "ach",  "maint", "prio", "prio-and", "%empty"};
+  Form formOf(const Term* g) const {
+    if (g->kind != TermKind::List || g->kids.empty() || g->kids[0]->kind != TermKind::Sym) return Form::Other;
+    const std::string* h = g->kids[0]->name;
+    for (size_t i = 0; i < kFormCount; ++i)
+      if (formNames_[i] == h) return static_cast<Form>(i);
+    return Form::Other;
+  }
 
   // ---- evaluation ----------------------------------------------------------
 
@@ -292,10 +344,10 @@ private:
                    chainNotes());
       throw LimitError{};
     }
-    const std::string& h = g->head();
-    if (h == "do") return evalDo(g, env);
-    if (h == "and") return evalAnd(g, env);
-    if (h == "or") {
+    const Form f = formOf(g);
+    if (f == Form::Do) return evalDo(g, env);
+    if (f == Form::And) return evalAnd(g, env);
+    if (f == Form::Or) {
       Pairs out;
       for (size_t i = 1; i < g->size(); ++i) {
         Pairs p = eval(g->kids[i], env);
@@ -304,14 +356,14 @@ private:
       }
       return out;
     }
-    if (h == "not") {
+    if (f == Form::Not) {
       const Term* n = negate(g->kids[1], g->loc);
       return n ? eval(n, env) : Pairs{};
     }
-    if (h == "if") return evalIf(g, env);
-    if (h == "ach" || h == "maint") return evalGoal(g, env);
-    if (h == "prio") return evalPrio(g, std::vector<const Term*>(g->kids.begin() + 1, g->kids.end()), env);
-    if (h == "prio-and") {
+    if (f == Form::If) return evalIf(g, env);
+    if (f == Form::Ach || f == Form::Maint) return evalGoal(g, env);
+    if (f == Form::Prio) return evalPrio(g, std::vector<const Term*>(g->kids.begin() + 1, g->kids.end()), env);
+    if (f == Form::PrioAnd) {
       // (prio (and G1 .. Gn) (and G1 .. Gn-1) .. G1), each and folded left
       std::vector<const Term*> alts;
       for (size_t n = g->size() - 1; n >= 1; --n) {
@@ -321,15 +373,16 @@ private:
       }
       return evalPrio(g, alts, env);
     }
-    if (h == "%empty") return {};
-    diags_.error(g->loc, fmt::format("internal: unknown goal form '{}'", h));
+    if (f == Form::Empty) return {};
+    diags_.error(g->loc, fmt::format("internal: unknown goal form '{}'", g->head()));
     return {};
   }
 
   Pairs evalDo(const Term* g, Env env) {
-    std::vector<const Term*> act(mod_.fields.size(), nullptr);
+    const Term** act = actArena_.alloc(mod_.fields.size());
+    std::fill(act, act + mod_.fields.size(), nullptr);
     act[static_cast<size_t>(g->kids[1]->ival)] = g->kids[2];
-    return {RawPair{env, trueNode_, std::move(act), origin(g->loc)}};
+    return {RawPair{env, trueNode_, act, origin(g->loc)}};
   }
 
   // The goal (not g), pushed one level inward; nullptr for the empty program.
@@ -404,7 +457,10 @@ private:
   Pairs evalAnd(const Term* g, Env env) {
     const Term* A = g->kids[1];
     const Term* B = g->kids[2];
-    auto isGoal = [](const Term* t) { return t->head() == "ach" || t->head() == "maint"; };
+    auto isGoal = [this](const Term* t) {
+      Form f = formOf(t);
+      return f == Form::Ach || f == Form::Maint;
+    };
     if (!mod_.conjRules.empty() && isGoal(A) && isGoal(B)) {
       Pairs out;
       bool any = false;
@@ -426,7 +482,7 @@ private:
     }
     Pairs pa = eval(A, env);
     Pairs out;
-    std::unordered_map<Env, Pairs> byEnv;  // eval B once per distinct binding environment
+    absl::flat_hash_map<Env, Pairs> byEnv;  // eval B once per distinct binding environment
     const OriginRec* orig = origin(g->loc);
     for (const RawPair& p : pa) {
       auto it = byEnv.find(p.env);
@@ -446,12 +502,14 @@ private:
     r.env = q.env;
     r.origin = orig;
     r.cond = conj(p.cond, q.cond, true);
-    r.act.assign(mod_.fields.size(), nullptr);
-    for (size_t i = 0; i < r.act.size(); ++i) {
+    const size_t nf = mod_.fields.size();
+    const Term** act = actArena_.alloc(nf);
+    r.act = act;
+    for (size_t i = 0; i < nf; ++i) {
       const Term* a = p.act[i];
       const Term* b = q.act[i];
       if (!a || !b) {
-        r.act[i] = a ? a : b;
+        act[i] = a ? a : b;
         continue;
       }
       const MergeDef& mg = mod_.mergeability[i];
@@ -488,7 +546,7 @@ private:
           r.cond = conj(r.cond, leaf(test), false);
         }
       }
-      r.act[i] = mf.body ? mergeBody(mf, a, b) : a;
+      act[i] = mf.body ? mergeBody(mf, a, b) : a;
     }
     return true;
   }
@@ -504,7 +562,7 @@ private:
   // Unifies a rule head (template, renamed to `base`) with the goal (ach PAT [ARGS])
   // and binds the head's Rex parameters to the goal's argument expressions.
   bool matchHead(const GoalHead& h, const Term* goal, int base, Env& env) {
-    if ((goal->head() == "maint") != h.maint) return false;
+    if ((goal->kids[0]->name == maintName_) != h.maint) return false;
     const Term* args = goal->kids[2];
     if (args->size() != h.params.size()) return false;
     auto e = terms_.unify(terms_.instantiate(h.pattern, base), goal->kids[1], env);
@@ -525,7 +583,9 @@ private:
       if (b->var < base) kept.push_back({b->var, b->val});
     for (auto it = kept.rbegin(); it != kept.rend(); ++it) out = terms_.bind(out, it->first, terms_.resolve(it->second, e));
     Ctx saved = ctx_;
-    ctx_ = {terms_.resolve(goal, e), r.loc};
+    // The goal is resolved when it is printed (finish, chainNotes): the pairs'
+    // environments extend e's bindings of the caller's variables.
+    ctx_ = {goal, r.loc};
     checkGrowth(goal->loc, "a goal", goal);
     if (static_cast<int>(chain_.size()) >= opts_.maxDepth) {
       diags_.error(goal->loc,
@@ -534,7 +594,7 @@ private:
                    chainNotes());
       throw LimitError{};
     }
-    chain_.push_back({shortText(ctx_.goal), goal->loc});
+    chain_.push_back({goal, e, goal->loc});
     Pairs p = eval(body, out);
     chain_.pop_back();
     ctx_ = saved;
@@ -587,11 +647,11 @@ private:
       // reduction, so its pairs are closed over their own bindings and memoized.
       for (RawPair& p : out) {
         p.cond = subst(p.cond, p.env);
-        for (const Term*& t : p.act)
-          if (t) t = terms_.resolve(t, p.env);
+        const Term** act = actArena_.alloc(mod_.fields.size());
+        for (size_t i = 0; i < mod_.fields.size(); ++i) act[i] = p.act[i] ? terms_.resolve(p.act[i], p.env) : nullptr;
+        p.act = act;
         if (p.origin->goal && !p.origin->goal->ground) {
-          origins_.push_back({terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
-          p.origin = &origins_.back();
+          p.origin = origins_.make(OriginRec{terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
         }
         p.env = nullptr;
       }
@@ -652,7 +712,8 @@ private:
       case CondNode::Guard: {
         if (!real) return dag.trueNode();
         std::vector<NodeId> d;
-        for (const CondNode* x : c->dom) {
+        for (size_t i = 0; i < c->ndom; ++i) {
+          const CondNode* x = c->dom[i];
           NodeId n = lowerCond(x, env, true);
           if (n == kNoNode) return kNoNode;
           d.push_back(n);
@@ -705,21 +766,30 @@ private:
     return n;
   }
 
+  // The text of a pair's goal. Pairs of a memoized goal share its (ground,
+  // resolved once) goal term, so its text is made once, not once per pair.
+  const std::string& originText(const Term* goal) {
+    auto it = originText_.find(goal);
+    if (it == originText_.end()) it = originText_.emplace(goal, goalText(goal)).first;
+    return it->second;
+  }
+
   void finish(const Pairs& ps) {
     ExprDag& dag = prog_->dag;
     for (const RawPair& p : ps) {
       NodeId c = lowerCond(p.cond, p.env, false);
       Pair out;
       out.cond = c;
+      out.action.reserve(mod_.fields.size());
       bool ok = c != kNoNode;
-      for (size_t i = 0; i < p.act.size(); ++i) {
+      for (size_t i = 0; i < mod_.fields.size(); ++i) {
         NodeId a = p.act[i] ? lowerAction(p.act[i], p.env, i) : kNoNode;
         ok = ok && (!p.act[i] || a != kNoNode);
         out.action.push_back(a);
       }
       if (!ok || dag.isFalse(c)) continue;
       const OriginRec* o = p.origin;
-      out.origin = {o->goal ? goalText(terms_.resolve(o->goal, p.env)) : "top-goal", o->ruleLoc, o->formLoc};
+      out.origin = {o->goal ? originText(terms_.resolve(o->goal, p.env)) : "top-goal", o->ruleLoc, o->formLoc};
       prog_->pairs.push_back(std::move(out));
     }
     buildStringTables();
@@ -767,8 +837,9 @@ private:
     const Term* goal;
     Loc ruleLoc;
   };
-  struct ChainEntry {
-    std::string text;
+  struct ChainEntry {  // a goal being reduced: its text is made only for a message
+    const Term* goal;
+    Env env;
     Loc loc;
   };
 
@@ -778,19 +849,24 @@ private:
   ReduceOptions opts_;
   std::unique_ptr<Program> prog_;
   RexLowering lower_;
-  std::deque<CondNode> nodes_;
-  std::deque<OriginRec> origins_;
+  ArrayArena<CondNode> nodes_;
+  ArrayArena<const CondNode*> domArena_;
+  ArrayArena<const Term*> actArena_;
+  ArrayArena<OriginRec> origins_;
   const CondNode* trueNode_;
   const Term* notSym_;
   const Term* eqSym_;
+  const std::string* formNames_[kFormCount] = {};
+  const std::string* maintName_ = nullptr;
   Ctx ctx_{nullptr, Loc{}};
   std::vector<ChainEntry> chain_;
   std::unordered_set<std::string> onChain_;
-  std::unordered_set<const Term*, TermHash, TermEq> groundOnChain_;
-  std::unordered_map<const Term*, Pairs, TermHash, TermEq> memo_;
-  std::unordered_map<const CondNode*, NodeId> realCache_, dropCache_;
+  absl::flat_hash_set<const Term*, TermHash, TermEq> groundOnChain_;
+  absl::flat_hash_map<const Term*, Pairs, TermHash, TermEq> memo_;
+  absl::flat_hash_map<const CondNode*, NodeId> realCache_, dropCache_;
   int evalNesting_ = 0;
-  std::unordered_map<std::string, std::vector<size_t>> ruleIndex_;  // pattern key -> candidate rules
+  absl::flat_hash_map<const Term*, std::string> originText_;
+  std::unordered_map<PatKey, std::vector<size_t>, PatKeyHash> ruleIndex_;  // pattern key -> candidate rules
   std::vector<size_t> wildRules_;                                   // rules with a variable pattern
   std::vector<size_t> allRules_;
 };

@@ -38,14 +38,14 @@ const Term* TermArena::finish(Term&& t) {
         h = mix(h, k->hash);
         t.ground = t.ground && k->ground;
         t.depth = std::max(t.depth, k->depth + 1);
-        t.treeSize = std::min<uint64_t>(t.treeSize + k->treeSize, uint64_t{1} << 62);
+        t.treeSize = static_cast<uint32_t>(std::min<uint64_t>(uint64_t{t.treeSize} + k->treeSize, uint64_t{1} << 31));
       }
       if (checking_ && (t.depth > kMaxTermDepth || t.treeSize > kMaxTermSize)) overflow_ = true;
       break;
   }
   t.hash = h;
-  terms_.push_back(std::move(t));
-  return &terms_.back();
+  ++termCount_;
+  return terms_.make(t);
 }
 
 const Term* TermArena::sym(const std::string& s, Loc loc) {
@@ -78,17 +78,19 @@ const Term* TermArena::var(int id, const std::string* name, Loc loc) {
   return finish(std::move(t));
 }
 const Term* TermArena::list(std::vector<const Term*> kids, Loc loc, bool square) {
+  return list(kids.data(), kids.size(), loc, square);
+}
+const Term* TermArena::list(const Term* const* kids, size_t n, Loc loc, bool square) {
   Term t;
   t.kind = TermKind::List;
-  t.kids = std::move(kids);
+  t.kids = TermList(kids_.copy(kids, n), static_cast<uint32_t>(n));
   t.loc = loc;
   t.square = square;
   return finish(std::move(t));
 }
 
 Env TermArena::bind(Env env, int var, const Term* val) {
-  bindings_.push_back({var, val, env});
-  return &bindings_.back();
+  return bindings_.make(Binding{var, val, env});
 }
 
 // O(length of the chain) per lookup; chains hold only the bindings made to
@@ -119,27 +121,28 @@ const Term* TermArena::resolve(const Term* t, Env env) {
     overflow_ = true;
     return t;
   }
-  std::vector<const Term*> kids;
-  kids.reserve(t->kids.size());
+  const size_t at = scratch_.size();
   bool changed = false;
   ++resolveLevel_;
   for (const Term* k : t->kids) {
     const Term* r = resolve(k, env);
     changed = changed || r != k;
-    kids.push_back(r);
+    scratch_.push_back(r);
   }
   --resolveLevel_;
-  if (!changed) return t;
-  return list(std::move(kids), t->loc, t->square);
+  const Term* out = changed ? list(scratch_.data() + at, t->kids.size(), t->loc, t->square) : t;
+  scratch_.resize(at);
+  return out;
 }
 
 const Term* TermArena::instantiate(const Term* t, int base) {
   if (t->ground) return t;
   if (t->kind == TermKind::Var) return var(base + t->var, t->name, t->loc);
-  std::vector<const Term*> kids;
-  kids.reserve(t->kids.size());
-  for (const Term* k : t->kids) kids.push_back(instantiate(k, base));
-  return list(std::move(kids), t->loc, t->square);
+  const size_t at = scratch_.size();
+  for (const Term* k : t->kids) scratch_.push_back(instantiate(k, base));
+  const Term* out = list(scratch_.data() + at, t->kids.size(), t->loc, t->square);
+  scratch_.resize(at);
+  return out;
 }
 
 bool TermArena::occurs(int v, const Term* t, Env env) {

@@ -11,30 +11,52 @@
 
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_set>
 #include <vector>
 
+#include "arena.h"
 #include "int128.h"
 #include "source.h"
 
 namespace gapps {
 
-enum class TermKind { Sym, Int, Str, Var, List };
+enum class TermKind : uint8_t { Sym, Int, Str, Var, List };
+
+struct Term;
+
+// A list term's children: a view of an array the arena owns (arena.h says why).
+class TermList {
+public:
+  TermList() = default;
+  TermList(const Term* const* p, uint32_t n) : p_(p), n_(n) {}
+  const Term* const* begin() const { return p_; }
+  const Term* const* end() const { return p_ + n_; }
+  size_t size() const { return n_; }
+  bool empty() const { return n_ == 0; }
+  const Term* operator[](size_t i) const { return p_[i]; }
+  const Term* back() const { return p_[n_ - 1]; }
+
+private:
+  const Term* const* p_ = nullptr;
+  uint32_t n_ = 0;
+};
 
 struct Term {
+  // Fields ordered for size (80 bytes): a large reduction holds millions of terms.
   TermKind kind = TermKind::Sym;
   bool square = false;  // list written with [ ]
   bool ground = true;
-  Loc loc;
-  i128 ival = 0;
-  const std::string* name = nullptr;  // Sym, Str, and Var (for messages): interned
   int var = -1;                       // Var: global id (template-local in rule templates)
-  std::vector<const Term*> kids;
+  const std::string* name = nullptr;  // Sym, Str, and Var (for messages): interned
+  i128 ival = 0;
+  Loc loc;
+  TermList kids;
   uint64_t hash = 0;
-  int depth = 1;      // nesting of lists: an atom is 1
-  uint64_t treeSize = 1;  // nodes as a tree (shared subterms counted at each use), saturating
+  int depth = 1;           // nesting of lists: an atom is 1
+  uint32_t treeSize = 1;   // nodes as a tree (shared subterms counted at each use), saturating
 
   bool isSym() const { return kind == TermKind::Sym; }
   bool isSym(const std::string& s) const { return kind == TermKind::Sym && *name == s; }
@@ -63,7 +85,7 @@ using Env = const Binding*;  // nullptr: no bindings
 // terms the front end builds from the source are not checked (their size is
 // the source's); the reducer turns the checks on (enableGrowthChecks()).
 constexpr int kMaxTermDepth = 10000;
-constexpr uint64_t kMaxTermSize = 1000000;
+constexpr uint32_t kMaxTermSize = 1000000;
 
 class TermArena {
 public:
@@ -90,7 +112,7 @@ public:
   // Most general unifier extending env, with occurs check; nullopt if none.
   std::optional<Env> unify(const Term* a, const Term* b, Env env);
 
-  size_t termCount() const { return terms_.size(); }
+  size_t termCount() const { return termCount_; }
   // A term past kMaxTermDepth or kMaxTermSize has been built (or resolve() would
   // have recursed past kMaxTermDepth). Sticky.
   bool overflowed() const { return overflow_; }
@@ -105,8 +127,14 @@ public:
 private:
   const Term* finish(Term&& t);
   bool occurs(int var, const Term* t, Env env);
-  std::deque<Term> terms_;
-  std::deque<Binding> bindings_;
+  const Term* list(const Term* const* kids, size_t n, Loc loc, bool square);
+  ArrayArena<Term> terms_;
+  size_t termCount_ = 0;
+  ArrayArena<const Term*> kids_;  // the children of list terms
+  // resolve() and instantiate() gather a list's new children here (a stack shared
+  // by the recursion, addressed by index), not in a vector per list.
+  std::vector<const Term*> scratch_;
+  ArrayArena<Binding> bindings_;
   std::unordered_set<std::string> names_;
   int nextVar_ = 0;
   bool overflow_ = false;

@@ -7,6 +7,7 @@ pkgs=(
   libcli11-dev nlohmann-json3-dev libfmt-dev   # CLI parsing, JSON manifests, formatting
   libgtest-dev googletest               # unit tests
   libz3-dev                             # gapps check (SMT)
+  libabsl-dev                           # flat hash maps in the reduction's hot paths
   clang libclang-rt-14-dev              # libFuzzer and sanitizers
   verilator iverilog yosys              # co-simulation, lint, synthesis
   nextpnr-ice40 fpga-icestorm           # iCE40 place and route, bitstream
