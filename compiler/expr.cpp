@@ -93,6 +93,18 @@ NodeId ExprDag::intern(Node&& n) {
   NodeId id = static_cast<NodeId>(nodes_.size());
   table_.emplace(Key{view.op, std::vector<NodeId>(view.args, view.args + view.n), view.value}, id);
   nodes_.push_back(std::move(n));
+  // Complements are paired when the second of the two is made, so that
+  // complementOf() is an array lookup: the simplifier asks it of every conjunct
+  // of every condition (10^7 times for 100,000 pairs of 100 conjuncts).
+  complement_.push_back(kNoNode);
+  mark_.push_back(0);
+  if (nodes_[static_cast<size_t>(id)].type.kind == VType::Bool) {
+    NodeId c = findComplement(id);
+    if (c != kNoNode) {
+      complement_[static_cast<size_t>(id)] = c;
+      complement_[static_cast<size_t>(c)] = id;
+    }
+  }
   return id;
 }
 
@@ -159,8 +171,11 @@ i128 ExprDag::apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& 
   return 0;
 }
 
-// The node for (not a) if it already exists, without creating it.
-NodeId ExprDag::complementOf(NodeId a) const {
+// The node for (not a) if it already exists, without creating it: O(1).
+NodeId ExprDag::complementOf(NodeId a) const { return complement_[static_cast<size_t>(a)]; }
+
+// complementOf by lookup, when node a is made: O(1) hash lookups.
+NodeId ExprDag::findComplement(NodeId a) const {
   const Node& n = nodes_[a];
   switch (n.op) {
     case Op::Not: return n.args[0];
@@ -182,15 +197,22 @@ NodeId ExprDag::makeBoolNary(Op op, std::vector<NodeId> args) {
   const bool isAnd = op == Op::And;
   std::vector<NodeId> flat;
   flat.reserve(args.size());
-  absl::flat_hash_set<NodeId> seen;
-  seen.reserve(args.size());
+  // "Already an operand" is a mark per node, stamped with this call's number:
+  // O(1) per operand, no set to build and free per condition.
+  if (++stamp_ == 0) {  // wrapped after 2^32 calls: old stamps could match again
+    std::fill(mark_.begin(), mark_.end(), 0);
+    stamp_ = 1;
+  }
+  const uint32_t stamp = stamp_;
+  auto seen = [&](NodeId x) { return mark_[static_cast<size_t>(x)] == stamp; };
   // Absorbing element: false for and, true for or.
   auto absorbing = [&](NodeId x) { return isAnd ? isFalse(x) : isTrue(x); };
   auto identity = [&](NodeId x) { return isAnd ? isTrue(x) : isFalse(x); };
   auto push = [&](NodeId x) -> bool {
     if (absorbing(x)) return false;
     if (identity(x)) return true;
-    if (!seen.insert(x).second) return true;
+    if (seen(x)) return true;
+    mark_[static_cast<size_t>(x)] = stamp;
     flat.push_back(x);
     return true;
   };
@@ -205,7 +227,7 @@ NodeId ExprDag::makeBoolNary(Op op, std::vector<NodeId> args) {
   }
   for (NodeId x : flat) {
     NodeId c = complementOf(x);
-    if (c != kNoNode && seen.count(c)) return constBool(!isAnd);
+    if (c != kNoNode && seen(c)) return constBool(!isAnd);
   }
   if (flat.empty()) return constBool(isAnd);
   if (flat.size() == 1) return flat[0];

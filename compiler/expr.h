@@ -102,6 +102,7 @@ private:
   NodeId intern(Node&& n);
   NodeId lookup(Op op, const NodeId* args, size_t n, i128 value) const;
   NodeId complementOf(NodeId a) const;
+  NodeId findComplement(NodeId a) const;
   NodeId makeBoolNary(Op op, std::vector<NodeId> args);
 
   // The hash-consing table. A key is looked up as a KeyView over the caller's
@@ -134,6 +135,9 @@ private:
     bool operator()(const KeyView& a, const Key& b) const { return same(a, b.view()); }
   };
   std::vector<Node> nodes_;
+  std::vector<NodeId> complement_;  // per node: its complement, if made (complementOf)
+  std::vector<uint32_t> mark_;      // per node: makeBoolNary's stamp when an operand
+  uint32_t stamp_ = 0;
   absl::flat_hash_map<Key, NodeId, KeyHash, KeyEq> table_;
   std::vector<std::string> strings_;
   std::unordered_map<std::string, i128> stringIds_;

@@ -36,17 +36,26 @@ std::optional<i128> parseDecimal(const std::string& s) {
   return neg ? -v : v;
 }
 
-int signedWidth(i128 lo, i128 hi) {
-  for (int n = 1; n < 127; ++n)
-    if (lo >= -pow2(n - 1) && hi <= pow2(n - 1) - 1) return n;
-  return 127;
+// Bits of a non-negative value (0 for 0), by counting leading zeros: O(1). The
+// widths are computed for every node the simplifier makes; a loop over n was 6%
+// of a large reduction.
+static int bitLength(i128 v) {
+  const auto u = static_cast<unsigned __int128>(v);
+  const auto high = static_cast<uint64_t>(u >> 64), low = static_cast<uint64_t>(u);
+  if (high) return 128 - __builtin_clzll(high);
+  return low ? 64 - __builtin_clzll(low) : 0;
 }
 
-int unsignedWidth(i128 hi) {
-  for (int n = 1; n < 127; ++n)
-    if (hi <= pow2(n) - 1) return n;
-  return 127;
+// The smallest n >= 1 with -2^(n-1) <= lo and hi <= 2^(n-1) - 1, at most 127.
+int signedWidth(i128 lo, i128 hi) {
+  int n = 1;
+  if (hi >= 0) n = std::max(n, bitLength(hi) + 1);
+  if (lo < 0) n = std::max(n, bitLength(~lo) + 1);  // ~lo = -lo - 1 >= 0
+  return std::min(n, 127);
 }
+
+// The smallest n >= 1 with hi <= 2^n - 1, at most 127.
+int unsignedWidth(i128 hi) { return std::min(std::max(1, bitLength(hi)), 127); }
 
 i128 wrapTo(i128 v, int width, bool isSigned) {
   unsigned __int128 mask = (static_cast<unsigned __int128>(1) << width) - 1;

@@ -58,6 +58,11 @@ struct CondNode {
   const CondNode* b = nullptr;
   const CondNode* const* dom = nullptr;  // Guard: ¬(dom[0] ∨ .. ∨ dom[ndom-1])
   size_t ndom = 0;
+  // A ground node's lowering, once made (kUnlowered before): [0] with droppable
+  // guards dropped, [1] with every guard. Kept here rather than in a map: the
+  // end of a deep reduction looks up every node of every pair's tree.
+  mutable NodeId lowered[2] = {kUnlowered, kUnlowered};
+  static constexpr NodeId kUnlowered = -2;
 };
 
 struct OriginRec {
@@ -73,6 +78,7 @@ struct RawPair {
   const CondNode* cond;
   const Term* const* act;
   const OriginRec* origin;
+  uint64_t set = 0;  // bit i: act[i] is set (with at most 64 fields; see combine)
 };
 using Pairs = std::vector<RawPair>;
 
@@ -382,7 +388,8 @@ private:
     const Term** act = actArena_.alloc(mod_.fields.size());
     std::fill(act, act + mod_.fields.size(), nullptr);
     act[static_cast<size_t>(g->kids[1]->ival)] = g->kids[2];
-    return {RawPair{env, trueNode_, act, origin(g->loc)}};
+    const size_t f = static_cast<size_t>(g->kids[1]->ival);
+    return {RawPair{env, trueNode_, act, origin(g->loc), f < 64 ? uint64_t{1} << f : 0}};
   }
 
   // The goal (not g), pushed one level inward; nullptr for the empty program.
@@ -482,12 +489,28 @@ private:
     }
     Pairs pa = eval(A, env);
     Pairs out;
-    absl::flat_hash_map<Env, Pairs> byEnv;  // eval B once per distinct binding environment
+    // B is evaluated once per distinct binding environment of A's pairs. Most
+    // often all share one, which needs no map (a map and a vector grown pair by
+    // pair were three allocations per `and`).
+    std::optional<Pairs> b0;
+    Env e0 = nullptr;
+    absl::flat_hash_map<Env, Pairs> byEnv;  // the environments after the first
     const OriginRec* orig = origin(g->loc);
     for (const RawPair& p : pa) {
-      auto it = byEnv.find(p.env);
-      if (it == byEnv.end()) it = byEnv.emplace(p.env, eval(B, p.env)).first;
-      for (const RawPair& q : it->second) {
+      const Pairs* pb;  // valid until the next emplace (a flat map moves its values)
+      if (!b0) {
+        e0 = p.env;
+        b0 = eval(B, p.env);
+        pb = &*b0;
+        out.reserve(std::min<size_t>(pa.size() * pb->size(), 4096));  // most products keep most pairs
+      } else if (p.env == e0) {
+        pb = &*b0;
+      } else {
+        auto it = byEnv.find(p.env);
+        if (it == byEnv.end()) it = byEnv.emplace(p.env, eval(B, p.env)).first;
+        pb = &it->second;
+      }
+      for (const RawPair& q : *pb) {
         RawPair r;
         if (!combine(p, q, orig, r)) continue;
         checkSize(out.size() + 1, g);
@@ -505,6 +528,22 @@ private:
     const size_t nf = mod_.fields.size();
     const Term** act = actArena_.alloc(nf);
     r.act = act;
+    r.set = p.set | q.set;
+    if (nf <= 64) {
+      // By the masks of set fields: a copy of p's actions, q's where p has ⊥, and
+      // the mergeability logic only on the fields both set (most cross products
+      // set few fields on each side: O(fields) copy plus O(shared) work).
+      std::copy(p.act, p.act + nf, act);
+      for (uint64_t m = q.set & ~p.set; m; m &= m - 1) {
+        const size_t i = static_cast<size_t>(__builtin_ctzll(m));
+        act[i] = q.act[i];
+      }
+      for (uint64_t m = q.set & p.set; m; m &= m - 1) {
+        const size_t i = static_cast<size_t>(__builtin_ctzll(m));
+        if (!mergeField(i, p.act[i], q.act[i], orig, r, act[i])) return false;
+      }
+      return true;
+    }
     for (size_t i = 0; i < nf; ++i) {
       const Term* a = p.act[i];
       const Term* b = q.act[i];
@@ -512,6 +551,15 @@ private:
         act[i] = a ? a : b;
         continue;
       }
+      if (!mergeField(i, a, b, orig, r, act[i])) return false;
+    }
+    return true;
+  }
+
+  // Field i set on both sides (a, b): its mergeability test joins r.cond and its
+  // merged value goes to out; false if unmergeable at compile time.
+  bool mergeField(size_t i, const Term* a, const Term* b, const OriginRec* orig, RawPair& r, const Term*& out) {
+    {
       const MergeDef& mg = mod_.mergeability[i];
       const MergeDef& mf = mod_.merge[i];
       const Term* test = nullptr;
@@ -546,7 +594,7 @@ private:
           r.cond = conj(r.cond, leaf(test), false);
         }
       }
-      act[i] = mf.body ? mergeBody(mf, a, b) : a;
+      out = mf.body ? mergeBody(mf, a, b) : a;
     }
     return true;
   }
@@ -666,12 +714,9 @@ private:
 
   NodeId lowerCond(const CondNode* c, Env env, bool real) {
     if (c->ground) {
-      auto& cache = real ? realCache_ : dropCache_;
-      auto it = cache.find(c);
-      if (it != cache.end()) return it->second;
-      NodeId n = lowerCondUncached(c, env, real);
-      cache.emplace(c, n);
-      return n;
+      NodeId& slot = c->lowered[real ? 1 : 0];
+      if (slot == CondNode::kUnlowered) slot = lowerCondUncached(c, env, real);
+      return slot;
     }
     return lowerCondUncached(c, env, real);
   }
@@ -681,7 +726,7 @@ private:
   bool collectAnd(const CondNode* c, Env env, bool real, std::vector<NodeId>& ops, NodeId* stop) {
     bool r = real || c->product;
     for (const CondNode* k : {c->a, c->b}) {
-      if (k->kind == CondNode::And && !(k->ground && (r ? realCache_ : dropCache_).count(k))) {
+      if (k->kind == CondNode::And && !(k->ground && k->lowered[r ? 1 : 0] != CondNode::kUnlowered)) {
         if (!collectAnd(k, env, r, ops, stop)) return false;
         continue;
       }
@@ -863,7 +908,6 @@ private:
   std::unordered_set<std::string> onChain_;
   absl::flat_hash_set<const Term*, TermHash, TermEq> groundOnChain_;
   absl::flat_hash_map<const Term*, Pairs, TermHash, TermEq> memo_;
-  absl::flat_hash_map<const CondNode*, NodeId> realCache_, dropCache_;
   int evalNesting_ = 0;
   absl::flat_hash_map<const Term*, std::string> originText_;
   std::unordered_map<PatKey, std::vector<size_t>, PatKeyHash> ruleIndex_;  // pattern key -> candidate rules
