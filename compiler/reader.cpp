@@ -51,10 +51,19 @@ std::string toString(const SExpr* e) {
   return s;
 }
 
-static bool isSymbolChar(unsigned char c) {
-  // c != 0: strchr finds the terminating NUL, which would make NUL bytes symbol characters.
-  return c != 0 && (std::isalnum(c) || std::strchr("-*?!+<>=/_.:", c) != nullptr);  // ":" for keywords such as :default
-}
+// Letters, digits and -*?!+<>=/_.: (":" for keywords such as :default), ASCII
+// only, by a table: the reader asks it of every byte of the source.
+struct SymbolChars {
+  bool in[256] = {};
+  SymbolChars() {
+    for (int c = 'a'; c <= 'z'; ++c) in[c] = true;
+    for (int c = 'A'; c <= 'Z'; ++c) in[c] = true;
+    for (int c = '0'; c <= '9'; ++c) in[c] = true;
+    for (const char* p = "-*?!+<>=/_.:"; *p; ++p) in[static_cast<unsigned char>(*p)] = true;
+  }
+};
+static const SymbolChars kSymbolChars;
+static bool isSymbolChar(unsigned char c) { return kSymbolChars.in[c]; }
 
 namespace {
 class Reader {
@@ -64,15 +73,27 @@ public:
 
   std::vector<const SExpr*> run() {
     std::vector<const SExpr*> top;
+    // The elements of the open lists are gathered on one stack (`open`, each
+    // list from its `start`) and copied into the list, at its exact size, when
+    // it closes: one allocation per list, not one per doubling of its vector.
     struct Open {
       SExpr* list;
+      size_t start;
     };
     std::vector<Open> stack;
+    std::vector<const SExpr*> open;
     auto emit = [&](SExpr* e) {
       if (stack.empty())
         top.push_back(e);
       else
-        stack.back().list->kids.push_back(e);
+        open.push_back(e);
+    };
+    auto close = [&]() {
+      Open o = stack.back();
+      stack.pop_back();
+      o.list->kids.assign(open.begin() + static_cast<std::ptrdiff_t>(o.start), open.end());
+      open.resize(o.start);
+      return o.list;
     };
     while (true) {
       skipSpace();
@@ -88,7 +109,7 @@ public:
         SExpr* l = arena_.make(SExprKind::List, loc);
         l->square = c == '[';
         advance();
-        stack.push_back({l});
+        stack.push_back({l, open.size()});
         continue;
       }
       if (c == ')' || c == ']') {
@@ -105,8 +126,7 @@ public:
                                    wantSquare ? '[' : '('),
                        {{l->loc, "the list opened here"}});
         }
-        stack.pop_back();
-        emit(l);
+        emit(close());
         continue;
       }
       SExpr* atom = readAtom();
@@ -117,12 +137,8 @@ public:
       diags_.error(l->loc, fmt::format("unterminated list: '{}' is never closed", l->square ? '[' : '('),
                    {{here(), "the file ends here"}});
       // The outermost unclosed list is still handed on: later checks may find more.
-      while (stack.size() > 1) {
-        SExpr* inner = stack.back().list;
-        stack.pop_back();
-        stack.back().list->kids.push_back(inner);
-      }
-      top.push_back(stack.back().list);
+      while (stack.size() > 1) open.push_back(close());
+      top.push_back(close());
     }
     return top;
   }

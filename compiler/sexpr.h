@@ -6,7 +6,7 @@
 // SExprArena and never freed before it.
 #pragma once
 
-#include <deque>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -18,7 +18,7 @@ namespace gapps {
 enum class SExprKind { List, Symbol, Int, String };
 
 struct SExpr {
-  SExprKind kind;
+  SExprKind kind = SExprKind::List;
   Loc loc;
   bool square = false;  // list opened with '['
   bool bang = false;    // written with a leading '!'
@@ -38,18 +38,25 @@ struct SExpr {
 // Prints an s-expression back as text (for messages and goal chains).
 std::string toString(const SExpr* e);
 
+// Nodes in blocks of kBlock: a deque's 512-byte blocks held 4 nodes, a malloc
+// per 4 nodes of the source.
 class SExprArena {
 public:
   SExpr* make(SExprKind k, Loc loc) {
-    nodes_.emplace_back();
-    SExpr* e = &nodes_.back();
+    if (used_ == kBlock) {
+      blocks_.emplace_back(new SExpr[kBlock]);
+      used_ = 0;
+    }
+    SExpr* e = &blocks_.back()[used_++];
     e->kind = k;
     e->loc = loc;
     return e;
   }
 
 private:
-  std::deque<SExpr> nodes_;
+  static constexpr size_t kBlock = 1024;
+  std::vector<std::unique_ptr<SExpr[]>> blocks_;
+  size_t used_ = kBlock;
 };
 
 // Reads every top-level form of a file's text. Errors go to `diags`; the reader
