@@ -6,11 +6,14 @@
 #
 #   bench/reduce.bench.sh BUILD_DIR OUTPUT_SECTION.md
 #
-# Times come from BUILD_DIR/gapps_reduce_bench (in-process, median of RUNS runs,
-# the front end and the reduction timed apart, wall and CPU time); peak memory
-# from /usr/bin/time -v (one run); and one callgrind instruction count (Ir, the
-# repeatable figure on a shared machine) for a mid-size case, if valgrind is
-# installed. SIZES and RUNS may be set in the environment.
+# Times come from BUILD_DIR/gapps_reduce_bench: RUNS fresh processes, each
+# timing the front end and the reduction apart (wall and CPU time), median
+# taken; a fresh process pays the first touch of its memory, as a user's run
+# does (a second run in the same process reuses freed memory and is faster).
+# Peak memory from /usr/bin/time -v (one run). Instruction counts (Ir, the
+# repeatable figure on a shared machine) of the reduction alone from callgrind
+# at 1,000 and 10,000 pairs, if valgrind is installed: their ratio is the growth
+# free of timing noise. SIZES and RUNS may be set in the environment.
 set -euo pipefail
 build=${1:?usage: reduce.bench.sh BUILD_DIR OUTPUT.md}
 out=${2:?usage: reduce.bench.sh BUILD_DIR OUTPUT.md}
@@ -32,7 +35,10 @@ for kind in bench-rules bench-deep bench-wide; do
   for n in $SIZES; do
     f=$tmp/$kind-$n.gapps
     "$gen" --seed 1 --size "$n" --kind "$kind" -o "$f"
-    line=$("$bench" "$f" --runs "$RUNS")
+    # The run with the median reduction CPU time of RUNS fresh processes.
+    line=$(for ((r = 0; r < RUNS; r++)); do "$bench" "$f" --runs 1; done |
+      awk '{ for (i = 1; i <= NF; i++) if ($i ~ /^reduce_cpu_s=/) { split($i, kv, "="); print kv[2], $0 } }' |
+      sort -g | awk -v m=$(((RUNS + 1) / 2)) 'NR == m { $1 = ""; sub(/^ /, ""); print }')
     rss=$(/usr/bin/time -v "$bench" "$f" --runs 1 2>&1 >/dev/null | sed -n 's/.*Maximum resident set size (kbytes): //p')
     p=$(field pairs "$line"); r=$(field reduce_s "$line"); c=$(field reduce_cpu_s "$line")
     fe=$(field frontend_s "$line"); tc=$(field total_cpu_s "$line"); rules=$(field rules "$line")
@@ -63,18 +69,27 @@ for kind in bench-rules bench-deep bench-wide; do
   done
 done
 
-ir=""
+irrows=""
 if command -v valgrind >/dev/null; then
-  f=$tmp/cg.gapps
-  "$gen" --seed 1 --size 10000 --kind bench-rules -o "$f"
-  irline=$(valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" "$bench" "$f" --runs 1 2>&1 | sed -n 's/.*I *refs: *//p')
-  ir="Callgrind, \`gapps-gen --seed 1 --size 10000 --kind bench-rules\` (front end and reduction, one run, the whole process): **$irline instructions** (Ir)."
+  for kind in bench-rules bench-deep bench-wide; do
+    prev=""
+    for n in 1000 10000; do
+      f=$tmp/cg-$kind-$n.gapps
+      "$gen" --seed 1 --size "$n" --kind "$kind" -o "$f"
+      irv=$(valgrind --tool=callgrind --toggle-collect='gapps::reduce(*' --callgrind-out-file="$tmp/cg.out" \
+        "$bench" "$f" --runs 1 2>&1 | sed -n 's/.*I *refs: *//p' | tr -d ,)
+      p=$("$bench" "$f" --runs 1 | sed -n 's/.*pairs=\([0-9]*\).*/\1/p')
+      ratio=""
+      [ -n "$prev" ] && ratio=$(awk -v a="$prev" -v b="$irv" 'BEGIN { printf "%.1f", b / a }')
+      irrows+="| $kind | $n | $p | $irv | $(awk -v i="$irv" -v p="$p" 'BEGIN { printf "%.0f", i / p }') | $ratio |"$'\n'
+      prev=$irv
+    done
+  done
 fi
-
 {
   echo "## Reduction (bench/reduce.bench.sh)"
   echo
-  echo "Generated programs (\`gapps-gen --kind K --size N --seed 1\`): bench-rules has many rules (an \`or\` tree over N/2 leaf rules of two pairs, distinct functors, defrex dispatch, Rex parameters); bench-deep has chains of 100 nested rule applications, two pairs per level (a pair's condition has up to 100 conjuncts); bench-wide has conjunctions of 24 goals over 12 fields, four pairs each. Front end and reduction are timed in-process by \`gapps_reduce_bench\` (median of $RUNS runs); CPU time is the figure to compare, as the machine is shared; peak memory is the whole process's, from \`/usr/bin/time -v\`."
+  echo "Generated programs (\`gapps-gen --kind K --size N --seed 1\`): bench-rules has many rules (an \`or\` tree over N/2 leaf rules of two pairs, distinct functors, defrex dispatch, Rex parameters); bench-deep has chains of 100 nested rule applications, two pairs per level (a pair's condition has up to 100 conjuncts); bench-wide has conjunctions of 24 goals over 12 fields, four pairs each. Front end and reduction are timed by \`gapps_reduce_bench\`, in $RUNS fresh processes (the median by reduction CPU time); CPU time is the figure to compare, as the machine is shared; peak memory is the whole process's, from \`/usr/bin/time -v\`."
   echo
   echo "| kind | size | rules | pairs | front end (s, wall) | reduce (s, wall) | reduce (s, CPU) | reduce (µs CPU/pair) | front end + reduce (s, CPU) | peak RSS (MiB) |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
@@ -90,6 +105,12 @@ fi
   echo
   printf "%s" "$verdict"
   echo
-  [ -n "$ir" ] && echo "$ir"
+  if [ -n "$irrows" ]; then
+    echo "Instructions of the reduction alone (callgrind \`--toggle-collect='gapps::reduce(*'\`, one run; repeatable, unlike times):"
+    echo
+    echo "| kind | size | pairs | Ir | Ir per pair | Ir ratio to the 10x smaller size |"
+    echo "|---|---|---|---|---|---|"
+    printf "%s" "$irrows"
+  fi
 } > "$out"
 echo "reduce.bench: wrote $out" >&2

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # lint.sh: the emitted Verilog is clean Verilog-2005 (issue 3).
 #   (a) every rules/*.gapps and generated benchmark programs (gapps-gen, when
-#       given), both selectors: `verilator --lint-only -Wall`, `iverilog -g2005
+#       given, and the selector study's bench/gen_selector.py), both selectors: `verilator --lint-only -Wall`, `iverilog -g2005
 #       -Wall` and yosys `read_verilog; hierarchy -check; proc` print nothing;
 #   (b) for every rules/*.gapps, a yosys SAT miter proves the linear and the log
 #       cores equivalent (the two selectors are generated logic);
@@ -61,6 +61,16 @@ if [ -n "$GEN" ]; then
   for seed in 1 2 3 4 5 6; do
     "$GEN" --kind random --size 4 --seed "$seed" -o "$TMP/gen/random-$seed.gapps" || fail "gapps-gen random $seed"
     programs+=("$TMP/gen/random-$seed.gapps")
+  done
+fi
+# The selector study's programs (bench/gen_selector.py: the selector alone),
+# small and not a power of two, and the wide-field case.
+if command -v python3 >/dev/null; then
+  mkdir -p "$TMP/gen"
+  for spec in "5 16" "100 16" "12 1 64"; do
+    f="$TMP/gen/selector-${spec// /-}.gapps"
+    python3 "$ROOT/bench/gen_selector.py" $spec >"$f" || fail "gen_selector.py $spec"
+    programs+=("$f")
   done
 fi
 
