@@ -16,32 +16,42 @@ Evaluator::Evaluator(const Program& p) : p_(p), values_(p.dag.size(), 0) {
   for (size_t i = p.dag.size(); i-- > 0;)
     if (need[i])
       for (NodeId a : p.dag.node(static_cast<NodeId>(i)).args) need[static_cast<size_t>(a)] = 1;
-  for (size_t i = 0; i < p.dag.size(); ++i)
-    if (need[i]) order_.push_back(static_cast<NodeId>(i));
+  size_t widest = 0;
+  for (size_t i = 0; i < p.dag.size(); ++i) {
+    if (!need[i]) continue;
+    const Node& n = p.dag.node(static_cast<NodeId>(i));
+    if (n.op == Op::Const) {  // the same every vector
+      values_[i] = n.value;
+      continue;
+    }
+    Step s{static_cast<NodeId>(i), n.op, static_cast<uint32_t>(args_.size()), static_cast<uint32_t>(n.args.size()),
+           n.value, n.type, {}};
+    for (NodeId a : n.args) {
+      args_.push_back(a);
+      s.argTypes.push_back(p.dag.node(a).type);
+    }
+    widest = std::max(widest, n.args.size());
+    steps_.push_back(std::move(s));
+  }
+  operands_.reserve(widest);
 }
 
 EvalResult Evaluator::run(const std::vector<i128>& inputs) {
   const ExprDag& dag = p_.dag;
-  std::vector<i128> args;
-  std::vector<ValueType> types;
-  for (NodeId id : order_) {
-    const Node& n = dag.node(id);
-    i128& v = values_[static_cast<size_t>(id)];
-    switch (n.op) {
-      case Op::Const: v = n.value; break;
-      case Op::Input: v = inputs[static_cast<size_t>(n.value)]; break;
+  for (const Step& s : steps_) {
+    i128& v = values_[static_cast<size_t>(s.id)];
+    const NodeId* a = args_.data() + s.firstArg;
+    switch (s.op) {
+      case Op::Input: v = inputs[static_cast<size_t>(s.k)]; break;
       case Op::Mux:
-        v = values_[static_cast<size_t>(n.args[0])] ? values_[static_cast<size_t>(n.args[1])]
-                                                    : values_[static_cast<size_t>(n.args[2])];
+        v = values_[static_cast<size_t>(a[0])] ? values_[static_cast<size_t>(a[1])]
+                                               : values_[static_cast<size_t>(a[2])];
         break;
       default:
-        args.clear();
-        types.clear();
-        for (NodeId a : n.args) {
-          args.push_back(values_[static_cast<size_t>(a)]);
-          types.push_back(dag.node(a).type);
-        }
-        v = ExprDag::apply(n.op, args, n.value, n.type, types);
+        // No allocation: operands_ has the capacity of the widest node.
+        operands_.resize(s.argCount);
+        for (uint32_t j = 0; j < s.argCount; ++j) operands_[j] = values_[static_cast<size_t>(a[j])];
+        v = ExprDag::apply(s.op, operands_, s.k, s.type, s.argTypes);
     }
   }
   EvalResult r;

@@ -30,8 +30,26 @@ public:
   std::string format(size_t field, i128 v) const;
 
 private:
+  // One node the pairs need, other than a constant (constants are stored once,
+  // by the constructor), with what run() needs of it gathered when the
+  // evaluator is made: per vector and node this saves the walk to the DAG's
+  // Node and a copy of every operand's ValueType (two i128 each): the
+  // evaluator alone runs 1.4x (diff_drive) to 1.7x (1000 generated pairs)
+  // faster for it (`gapps cosim --only evaluator`, the same checksums).
+  // Memory: a Step, plus an operand id and a ValueType per operand.
+  struct Step {
+    NodeId id;
+    Op op;
+    uint32_t firstArg, argCount;  // operands: args_[firstArg .. firstArg + argCount)
+    i128 k;                       // Node::value (Input: the input's index; Shl/Shr: the shift)
+    ValueType type;
+    std::vector<ValueType> argTypes;
+  };
+
   const Program& p_;
-  std::vector<NodeId> order_;  // the nodes the pairs need, in topological order
+  std::vector<Step> steps_;  // the needed nodes, in topological order
+  std::vector<NodeId> args_;
+  std::vector<i128> operands_;  // scratch for ExprDag::apply
   std::vector<i128> values_;
 };
 

@@ -532,11 +532,16 @@ std::string indent(const std::string& text, const std::string& pad) {
   return out;
 }
 
+// " after -O, of 22" after the pair count of an optimised report: "9 pairs after -O, of 22".
+std::string optimizedNote(const Report& r) {
+  return r.optimized ? fmt::format(" after -O, of {}", r.pairsBeforeOptimize) : "";
+}
+
 }  // namespace
 
 std::string formatText(const Report& r) {
-  std::string out = fmt::format("gapps synth: {} (module {}, {} pair{}), target {}\n\n", r.source, r.module, r.pairs,
-                                r.pairs == 1 ? "" : "s", targetName(r.options.target));
+  std::string out = fmt::format("gapps synth: {} (module {}, {} pair{}{}), target {}\n\n", r.source, r.module, r.pairs,
+                                r.pairs == 1 ? "" : "s", optimizedNote(r), targetName(r.options.target));
   std::vector<Row> rows = buildRows(r);
   size_t w = 8;
   for (const Row& row : rows)
@@ -583,6 +588,8 @@ json toJson(const Report& r) {
   j["source"] = r.source;
   j["module"] = r.module;
   j["pairs"] = r.pairs;
+  j["optimized"] = r.optimized;
+  if (r.optimized) j["pairsBeforeOptimize"] = r.pairsBeforeOptimize;
   j["target"] = targetName(r.options.target);
   j["tools"] = r.tools;
   j["scripts"] = r.scripts;
@@ -643,8 +650,8 @@ json toJson(const Report& r) {
 }
 
 std::string formatMarkdown(const Report& r) {
-  std::string out = fmt::format("## gapps synth: `{}` ({} pair{}, target {})\n\n", r.module, r.pairs,
-                                r.pairs == 1 ? "" : "s", targetName(r.options.target));
+  std::string out = fmt::format("## gapps synth: `{}` ({} pair{}{}, target {})\n\n", r.module, r.pairs,
+                                r.pairs == 1 ? "" : "s", optimizedNote(r), targetName(r.options.target));
   out += fmt::format("Source: `{}`.\n\n", r.source);
   bool ratioCol = hasRatio(r);
   std::string head = "| |", rule = "|---|";

@@ -100,6 +100,8 @@ struct Report {
   std::string source;  // the .gapps file
   std::string module;
   size_t pairs = 0;
+  bool optimized = false;          // -O: `pairs` are those of the optimised program
+  size_t pairsBeforeOptimize = 0;  // with -O: the reduced program's
   Options options;
   std::map<std::string, std::string> tools;    // tool -> version line
   std::map<std::string, std::string> scripts;  // script file name -> exact text

@@ -7,8 +7,14 @@
 // Command line:
 //
 //   HARNESS FILE [--max-depth D --max-pairs P --strict]   compile options, as gapps
+//           [--optimize]
 //           [--vectors N] [--seed S] [--vcd F] [--show K]
 //           [--reset-every R] [--only model|evaluator] [--threads T] [--no-progress]
+//
+// With --optimize the model is the circuit of the -O program (optimize.h): the
+// harness optimises FILE's program again, to check the model against it (pair
+// count, Verilog text), and runs the evaluator on the unoptimised program, so
+// the co-simulation checks -O against the original semantics.
 //
 // Each cycle c drives one vector v_c (or, on a reset cycle, rst = 1 with random
 // inputs) and checks twice:
@@ -47,6 +53,7 @@
 #include "eval.h"
 #include "hash.h"
 #include "model.h"
+#include "optimize.h"
 #include "vectors.h"
 #include "verilog.h"
 #include "verilog_names.h"
@@ -62,6 +69,7 @@ struct Options {
   int maxDepth = 256;
   size_t maxPairs = 1000000;
   bool strict = false;
+  bool optimize = false;
   uint64_t vectors = 100000;
   uint64_t seed = 1;
   std::string vcd;
@@ -171,8 +179,11 @@ private:
 
 class Harness {
 public:
-  Harness(const Options& o, const ModelInfo& info, const Program& p, const SourceManager& sm)
-      : o_(o), info_(info), p_(p), sm_(sm), ev_(p), nf_(p.fields().size()) {
+  // `circuitPair`: with --optimize, the model's pair k is the program's pair
+  // circuitPair[k]; empty when the model has the program's pairs.
+  Harness(const Options& o, const ModelInfo& info, const Program& p, const SourceManager& sm,
+          std::vector<int> circuitPair)
+      : o_(o), info_(info), p_(p), sm_(sm), ev_(p), nf_(p.fields().size()), circuitPair_(std::move(circuitPair)) {
     for (size_t f = 0; f < nf_; ++f) {
       const TypeSpec& t = p.fields()[f].type;
       width_.push_back(fieldPortWidth(p, f));
@@ -181,7 +192,7 @@ public:
     defaults_.assign(nf_ + 1, 0);
     for (size_t f = 0; f < nf_; ++f)
       if (p.fields()[f].type.kind != VType::Str) defaults_[f] = rawBits(p.fields()[f].dflt, width_[f]);
-    label_ = fmt::format("cosim {} ({})", info.module, info.selector);
+    label_ = fmt::format("cosim {} ({}{})", info.module, info.selector, o.optimize ? ", -O" : "");
   }
 
   int run(Model& m) {
@@ -434,6 +445,8 @@ private:
     std::string chosen = c == -2   ? "the circuit's pair conditions are not visible"
                          : c == -1 ? "no pair condition is true in the circuit"
                                    : fmt::format("the first true condition in the circuit is p{}_cond", c);
+    if (c >= 0 && static_cast<size_t>(c) < circuitPair_.size())
+      chosen += fmt::format(" (pair {} before -O)", circuitPair_[static_cast<size_t>(c)]);
     out += fmt::format("            {}{}\n", chosen, reset ? "" : actionsMatching(act));
     out += fmt::format("  differ    {}\n", differing(exp, act));
     std::cout << out;
@@ -459,6 +472,7 @@ private:
   std::vector<int> width_;
   std::vector<bool> signed_;
   Outputs defaults_;
+  const std::vector<int> circuitPair_;
   std::string label_;
   uint64_t mismatches_ = 0;
   uint64_t counted_ = ~uint64_t{0};
@@ -467,7 +481,8 @@ private:
 
 // The model must have been built for this program: same ports, same widths,
 // and, for emitted Verilog, the very text emitVerilog gives now.
-std::string checkModel(const ModelInfo& info, const Program& p, const SourceManager& sm) {
+// `optimized`: p is the -O program the harness computed, for the message.
+std::string checkModel(const ModelInfo& info, const Program& p, const SourceManager& sm, bool optimized) {
   std::vector<Diagnostic> errs;
   VerilogNames names = assignVerilogNames(p, sm, &errs);
   if (!errs.empty()) return "the program's names cannot be Verilog names (see `gapps emit`)";
@@ -507,7 +522,9 @@ std::string checkModel(const ModelInfo& info, const Program& p, const SourceMana
     eo.toolVersion = info.toolVersion;
     EmitResult r = emitVerilog(p, sm, eo);
     if (!r.ok() || hashText(r.verilog) != info.verilogHash)
-      return "the model was built from other Verilog than the program emits now (a stale model)";
+      return optimized ? "the model was built from other Verilog than the -O program emits here (a stale model, "
+                         "or a solver query near its time budget answered otherwise than in gapps: run again)"
+                       : "the model was built from other Verilog than the program emits now (a stale model)";
   }
   return "";
 }
@@ -523,6 +540,8 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
   app.add_option("--max-depth", o.maxDepth, "as for gapps (default 256)");
   app.add_option("--max-pairs", o.maxPairs, "as for gapps (default 1000000)");
   app.add_flag("--strict", o.strict, "as for gapps");
+  app.add_flag("--optimize", o.optimize,
+               "the model is the circuit of the -O program; the evaluator still runs the unoptimised one");
   app.add_option("--vectors", o.vectors, "input vectors to drive (default 100000)");
   app.add_option("--seed", o.seed, "seed of the random vectors (default 1)");
   app.add_option("--vcd", o.vcd, "write a waveform (models built with --trace)");
@@ -550,7 +569,18 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
     std::cerr << c->diags.render();
     return 1;
   }
-  std::string err = checkModel(info, *c->program, c->sources);
+  // With --optimize the model is checked against the -O program and driven
+  // against the evaluator of the original: -O must not change what the
+  // circuit computes. Cost: the solver queries of -O once more (optimize.h).
+  std::vector<int> circuitPair;
+  Program optimized;
+  if (o.optimize) {
+    OptimizeReport rep;
+    optimized = optimizeProgram(*c->program, CheckOptions{}, &rep);
+    for (size_t k = 0; k < rep.newIndex.size(); ++k)
+      if (rep.newIndex[k] >= 0) circuitPair.push_back(static_cast<int>(k));
+  }
+  std::string err = checkModel(info, o.optimize ? optimized : *c->program, c->sources, o.optimize);
   if (!err.empty()) {
     std::cerr << fmt::format("gapps cosim: error: {}: {}\n", o.file, err);
     return 1;
@@ -560,7 +590,7 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
     return 2;
   }
   std::unique_ptr<Model> m = make();
-  Harness h(o, info, *c->program, c->sources);
+  Harness h(o, info, *c->program, c->sources, std::move(circuitPair));
   return h.run(*m);
 }
 

@@ -1,11 +1,14 @@
-// `gapps cosim FILE [--selector linear|log|both] [--vectors N] [--seed S] [--vcd F]`:
+// `gapps cosim FILE [--selector linear|log|both] [--vectors N] [--seed S] [--vcd F] [-O]`:
 // co-simulation of the emitted Verilog against the reference evaluator.
 //
 // For each selector: emit the Verilog, find or build the Verilator model with
 // the harness (cosim_model.h), and run it; the harness (sim/harness.cpp) prints
 // `N vectors, M mismatches` and the first mismatches in full. `--verilog F.v`
 // co-simulates a given file instead of the emitted one (a hand-edited or
-// corrupted design; its ports must be the program's). Exit status: 0 when every
+// corrupted design; its ports must be the program's). `-O` co-simulates the
+// circuit of the optimised program (optimize.h) against the evaluator of the
+// unoptimised one, so every vector checks -O against the original semantics.
+// Exit status: 0 when every
 // run had no mismatch, 1 on a mismatch, a compile error or a failed build, 2 on
 // bad usage.
 #include <fmt/format.h>
@@ -19,6 +22,7 @@
 #include "../../sim/glue.h"
 #include "../../sim/hash.h"
 #include "../eda.h"
+#include "../optimize.h"
 #include "../verilog.h"
 #include "../verilog_names.h"
 #include "commands.h"
@@ -43,6 +47,7 @@ struct CosimOptions {
   int threads = 1;
   bool rebuild = false;
   bool noProgress = false;
+  bool optimize = false;
   std::string only;
 };
 
@@ -82,10 +87,29 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     std::cerr << "gapps cosim: --vcd and --only do not go together\n";
     return 2;
   }
+  if (o.optimize && !o.verilog.empty()) {
+    std::cerr << "gapps cosim: --verilog co-simulates the given file; -O does not apply\n";
+    return 2;
+  }
   auto c = compileOrReport(o.common);
   if (!c) return 1;
+  // The design: the reduced program, or with -O the optimised one. Only the
+  // circuit is optimised: the harness compiles FILE itself and its evaluator
+  // runs the unoptimised program (harness.cpp, --optimize), so the expected
+  // values are the original semantics. Cost of -O here: one solver query per
+  // pair and conjunct (optimize.h), paid again by the harness for its check.
+  Program optimized;
+  if (o.optimize) {
+    OptimizeReport rep;
+    optimized = optimizeProgram(*c->program, CheckOptions{}, &rep);
+    std::string text = formatOptimizeReport(*c->program, rep);
+    // The summary line alone (the last): which pairs went is `gapps check -O`'s report.
+    size_t last = text.rfind('\n', text.size() - 2);
+    std::cout << (last == std::string::npos ? text : text.substr(last + 1));
+  }
+  const Program& design = o.optimize ? optimized : *c->program;
   std::vector<Diagnostic> nameErrors;
-  VerilogNames names = assignVerilogNames(*c->program, c->sources, &nameErrors);
+  VerilogNames names = assignVerilogNames(design, c->sources, &nameErrors);
   if (!nameErrors.empty()) {
     DiagEngine diags(c->sources);
     for (auto& d : nameErrors) diags.report(std::move(d));
@@ -111,7 +135,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
       EmitOptions eo;
       eo.selector = sel == "linear" ? SelectorKind::Linear : SelectorKind::Log;
       eo.toolVersion = kVersion;
-      EmitResult r = emitVerilog(*c->program, c->sources, eo);
+      EmitResult r = emitVerilog(design, c->sources, eo);
       if (!r.ok()) {
         DiagEngine diags(c->sources);
         for (auto& d : r.errors) diags.report(std::move(d));
@@ -125,7 +149,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     go.verilogHash = sim::hashText(verilog);
     go.emitted = sel != "given";
     go.toolVersion = kVersion;
-    sim::ModelSources src = sim::generateModelSources(*c->program, names, go);
+    sim::ModelSources src = sim::generateModelSources(design, names, go);
 
     ModelRequest req;
     req.module = names.module;
@@ -159,6 +183,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
                                      "--show",
                                      std::to_string(o.show)};
     if (o.common.strict) argv.push_back("--strict");
+    if (o.optimize) argv.push_back("--optimize");
     if (!o.vcd.empty()) {
       argv.push_back("--vcd");
       argv.push_back(vcdFor(o.vcd, sel, selectors.size() > 1));
@@ -207,6 +232,9 @@ void registerCosim(CLI::App& app, int& exitCode) {
       ->check(CLI::Range(1, 64));
   sub->add_flag("--rebuild", o->rebuild, "build the model again even if it is cached");
   sub->add_flag("--no-progress", o->noProgress, "no progress lines on stderr");
+  sub->add_flag("-O,--optimize", o->optimize,
+                "co-simulate the circuit of `gapps emit -O` (dead pairs and implied conjuncts dropped) against the "
+                "evaluator of the unoptimised program");
   sub->add_option("--only", o->only,
                   "benchmarking: run only the model or only the evaluator over the vectors and report the speed")
       ->check(CLI::IsMember({"model", "evaluator"}));

@@ -9,6 +9,7 @@
 #include <iostream>
 
 #include "../eda.h"
+#include "../optimize.h"
 #include "../output.h"
 #include "../synth.h"
 #include "commands.h"
@@ -27,6 +28,7 @@ struct SynthCmdOptions {
   int seeds = 3;
   double freq = 12;
   bool noPnr = false;
+  bool optimize = false;
 };
 
 int runSynth(const SynthCmdOptions& o) {
@@ -77,6 +79,10 @@ int runSynth(const SynthCmdOptions& o) {
 
   auto c = compileOrReport(o.common);
   if (!c) return 1;
+  const size_t reducedPairs = c->program->pairs.size();
+  // -O: the optimised program replaces the reduced one, as in `gapps emit -O`
+  // (equivalent by proof, optimize.h); the report states both pair counts.
+  if (o.optimize) *c->program = optimizeProgram(*c->program, CheckOptions{});
 
   bool keep = !o.outDir.empty();
   std::string work = keep ? o.outDir : eda::makeTempDir("gapps-synth-");
@@ -95,6 +101,8 @@ int runSynth(const SynthCmdOptions& o) {
   Report rep;
   rep.source = o.common.file;
   rep.pairs = c->program->pairs.size();
+  rep.optimized = o.optimize;
+  rep.pairsBeforeOptimize = reducedPairs;
   rep.options = opts;
   rep.workDir = work;
   rep.workDirKept = keep;
@@ -161,6 +169,9 @@ void registerSynth(CLI::App& app, int& exitCode) {
   sub->add_option("--freq", o->freq, "ice40: nextpnr's target frequency in MHz (default 12, the board clock)")
       ->check(CLI::Range(1.0, 1000.0));
   sub->add_flag("--no-pnr", o->noPnr, "ice40: synthesis only, no place and route (no Fmax)");
+  sub->add_flag("-O,--optimize", o->optimize,
+                "synthesise the circuit of `gapps emit -O`: the pairs `gapps check` proves dead and the conjuncts "
+                "(prio guards) it proves implied dropped");
   sub->callback([o, &exitCode] { exitCode = runSynth(*o); });
 }
 

@@ -77,9 +77,11 @@ expect 0 "-O: pair [8] dropped: it can never be chosen" "-O: 13 of 22 pairs drop
   "-O: the optimised program is equivalent (proved for every input)" -- "$GAPPS" check -O rules/block_pushing.gapps
 expect 0 "[4] true -> vx=" "5 pairs" -- "$GAPPS" reduce -O rules/velocity_merge.gapps
 expect 0 "9 pairs" -- "$GAPPS" reduce -O rules/block_pushing.gapps
-if "$GAPPS" emit --help 2>/dev/null | grep -q -- "-O"; then
-  expect 0 "(9 pairs" -- "$GAPPS" emit -O -o "$tmp/emit" rules/block_pushing.gapps
-fi
+expect 0 "(9 pairs" -- "$GAPPS" emit -O -o "$tmp/emit" rules/block_pushing.gapps
+# cosim and synth take -O too (exercised in tests/cosim/rules.sh and tests/synth/synth.sh).
+for cmd in emit cosim synth; do
+  expect 0 "-O,--optimize" -- "$GAPPS" $cmd --help
+done
 
 # Usage and compile errors.
 expect 0 "--timeout-ms" "--strict" -- "$GAPPS" check --help

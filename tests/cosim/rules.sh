@@ -1,6 +1,11 @@
 #!/usr/bin/env bash
 # Every example in rules/ co-simulates with both selectors, 100,000 vectors
-# each (the default count), with 0 mismatches.
+# each (the default count), with 0 mismatches. Then, on one example each:
+#   - -O: the circuit without block_pushing's 13 dead pairs, against the
+#     evaluator of the unoptimised program, has 0 mismatches;
+#   - --vcd: the waveform file is written, with its header and the clock;
+#   - the model cache: a run builds the model, a second identical run reuses it
+#     (no build, the same cache entry, the same executable).
 # Usage: tests/cosim/rules.sh GAPPS CACHE_DIR
 source "$(dirname "$0")/lib.sh"
 gapps=$1
@@ -15,4 +20,53 @@ for f in "$root"/rules/*.gapps; do
   [ "$rc" = 0 ] || fail "$name: gapps cosim exited $rc"
   expect_clean "$tmp/$name.log" 100000 2
 done
+
+# -O on an example with dead pairs; a short run (one model build when not cached).
+bp="$root/rules/block_pushing.gapps"
+rc=0
+"$gapps" cosim -O "$bp" --selector log --vectors 5000 --cache-dir "$cache" --no-progress >"$tmp/opt.log" 2>&1 || rc=$?
+[ "$rc" = 0 ] || fail "block_pushing -O: gapps cosim exited $rc"
+grep -q "^-O: 13 of 22 pairs dropped" "$tmp/opt.log" || fail "block_pushing -O: no '-O: 13 of 22 pairs dropped' line"
+grep -qF "cosim block_pushing (log, -O): 5000 vectors" "$tmp/opt.log" || fail "block_pushing -O: the harness did not run the -O model"
+expect_clean "$tmp/opt.log" 5000 1
+rc=0
+"$gapps" cosim -O "$bp" --verilog "$tmp/none.v" >/dev/null 2>&1 || rc=$?
+[ "$rc" = 2 ] || fail "-O with --verilog: exit $rc, want 2 (usage)"
+
+# --vcd and the cache, in a cache directory of their own: its model entries are
+# removed first, so that the first run must build (Verilator's runtime objects
+# stay, so the build is the model's alone after the first test run).
+dd="$root/rules/diff_drive.gapps"
+vcache="$cache/vcd-test"
+mkdir -p "$vcache"
+rm -rf "$vcache"/model-*
+vcd_run() {
+  rc=0
+  "$gapps" cosim "$dd" --selector log --vectors 200 --vcd "$tmp/wave.vcd" --cache-dir "$vcache" --no-progress \
+    >"$tmp/vcd$1.log" 2>"$tmp/vcd$1.err" || rc=$?
+  [ "$rc" = 0 ] || { fail "--vcd run $1: gapps cosim exited $rc"; cat "$tmp/vcd$1.err" >&2; }
+  expect_clean "$tmp/vcd$1.log" 200 1
+  # A VCD file: non-empty, its header closed, the clock among the signals.
+  if [ ! -s "$tmp/wave.vcd" ]; then
+    fail "--vcd run $1: no waveform file, or an empty one"
+  else
+    grep -q '^\$enddefinitions \$end' "$tmp/wave.vcd" || fail "--vcd run $1: no \$enddefinitions in the waveform"
+    grep -qE '^ *\$var wire +1 .* clk \$end' "$tmp/wave.vcd" || fail "--vcd run $1: no clk signal in the waveform"
+  fi
+}
+vcd_run 1
+grep -q "building the Verilator model of 'diff_drive'" "$tmp/vcd1.err" || fail "cache: the first run did not build the model"
+entries1=$(cd "$vcache" && ls -d model-* 2>/dev/null | tr '\n' ' ')
+stamp1=$(stat -c '%i %Y' "$vcache"/model-*/harness 2>/dev/null || true)
+rm -f "$tmp/wave.vcd"
+vcd_run 2
+if grep -q "building" "$tmp/vcd2.err"; then
+  fail "cache: the second identical run built the model again:"
+  cat "$tmp/vcd2.err" >&2
+fi
+entries2=$(cd "$vcache" && ls -d model-* 2>/dev/null | tr '\n' ' ')
+stamp2=$(stat -c '%i %Y' "$vcache"/model-*/harness 2>/dev/null || true)
+[ -n "$entries1" ] && [ "$(echo "$entries1" | wc -w)" = 1 ] || fail "cache: expected one model entry, got '$entries1'"
+[ "$entries1" = "$entries2" ] || fail "cache: the entries changed from '$entries1' to '$entries2'"
+[ -n "$stamp1" ] && [ "$stamp1" = "$stamp2" ] || fail "cache: the model executable changed ('$stamp1' -> '$stamp2')"
 finish

@@ -3,6 +3,9 @@
 #   1. generic, both selectors (rules/sequencing.gapps): the text report's
 #      table, tools, commands and script; the JSON's structure and arithmetic
 #      (cells = sum of the types, ratio = log/linear); the Markdown table.
+#   1b. -O (rules/block_pushing.gapps, 13 dead pairs, log selector): the report
+#      says 9 pairs after -O of 22, the JSON both counts; no more cells than without
+#      -O (the depth is printed, not checked: abc's mapping need not shrink it).
 #   2. ice40 without place and route, the log selector alone (rules/diff_drive.gapps):
 #      one column, no ratio; LUT4/carry counts and LUT depth <= all-cell levels.
 #   3. a program of 64 pairs (bench/gen_selector.py 64 16): log depth below
@@ -81,6 +84,28 @@ else
   grep -q '^| | linear | log | log/linear |$' "$TMP/seq.md" && grep -q '^| depth (ltp -noff) | [0-9]* | [0-9]* | [0-9.]* |$' "$TMP/seq.md" \
     || fail "generic: Markdown table"
   [ $FAILS -eq 0 ] && ok "generic report (text, JSON, Markdown)"
+fi
+
+# ---- 1b. -O: the circuit without the dead pairs is no larger
+f0=$FAILS
+bp=$ROOT/rules/block_pushing.gapps
+if ! "$GAPPS" synth "$bp" --selector log --json "$TMP/bp.json" >/dev/null 2>"$TMP/err"; then
+  fail "block_pushing: gapps synth failed"; cat "$TMP/err"
+elif ! out=$("$GAPPS" synth -O "$bp" --selector log --json "$TMP/bp_opt.json" 2>"$TMP/err"); then
+  fail "block_pushing: gapps synth -O failed"; cat "$TMP/err"
+else
+  echo "$out" | grep -q '^gapps synth: .*block_pushing.gapps (module block_pushing, 9 pairs after -O, of 22), target generic$' \
+    || fail "-O: report header"
+  python3 - "$TMP/bp.json" "$TMP/bp_opt.json" <<'EOF2' || fail "-O: JSON reports (pairs, cells)"
+import json, sys
+a, b = (json.load(open(f)) for f in sys.argv[1:3])
+assert a["optimized"] is False and "pairsBeforeOptimize" not in a and a["pairs"] == 22, a["pairs"]
+assert b["optimized"] is True and b["pairs"] == 9 and b["pairsBeforeOptimize"] == 22, (b["pairs"], b.get("pairsBeforeOptimize"))
+ga, gb = a["selectors"]["log"]["generic"], b["selectors"]["log"]["generic"]
+assert gb["cells"]["total"] <= ga["cells"]["total"], (gb["cells"]["total"], ga["cells"]["total"])
+print(f'  cells {ga["cells"]["total"]} -> {gb["cells"]["total"]}, depth {ga["depth"]} -> {gb["depth"]}')
+EOF2
+  [ $FAILS -eq $f0 ] && ok "-O: no more cells"
 fi
 
 # ---- 2. ice40 synthesis only, one selector
