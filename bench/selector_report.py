@@ -4,8 +4,12 @@
 Reads the `gapps synth --json` reports that bench/selector.bench.sh left in
 DATA_DIR (sel_<n>_generic.json, sel_<n>_ice40.json, sel_<n>_fmax.json,
 ex_<name>_generic.json, ex_<name>_ice40.json, exsel_<name>_*.json, and
-ex_<name>.widths), writes the Markdown section and the SVG plot of depth
-against n. Nothing here measures: every figure comes from those reports.
+ex_<name>.widths), and for the attribution of the whole cores its yosys
+netlists and figures (ex_<name>.v, ex_<name>_front_net.json and _front_ltp.txt,
+ex_<name>_nodes_net.json, ex_<name>_<selector>_share<0|1>_{ltp.txt,stat.json});
+writes the Markdown section and the SVG plot of depth against n. Nothing here
+synthesizes: every figure comes from those files (levels on a netlist are
+counted here, as `ltp -noff` counts them: cells on the longest path).
 """
 import glob
 import json
@@ -80,7 +84,9 @@ def selector_section(data):
     out = ["## Selector scaling: the selector alone", ""]
     out.append("Programs from `bench/gen_selector.py N 16`: pair i is `(if c<i> (do f0 d<i>))`, a bool condition "
                "and a 16-bit action input, so the emitted core is the first-true-pair selector and nothing else. "
-               "Both selectors come from `gapps emit` (not the hand-written `hdl/` modules). Generic: `gapps synth "
+               "Both selectors come from `gapps emit` (not the hand-written `hdl/` modules); `log` is the balanced "
+               "tree from 4 pairs on and the chain up to 3, where the chain is as shallow as the tree "
+               "(n <= ceil(log2(2n))) and maps to fewer LUTs. Generic: `gapps synth "
                "--target generic` (yosys `synth -flatten`; cells from `stat`, depth from `ltp -noff`). iCE40: "
                "`gapps synth --target ice40 --no-pnr` (`synth_ice40`; SB_LUT4 count, LUT depth = SB_LUT4 cells on "
                "the longest path). The bound is ceil(log2(2n)); the goal is the log selector at bound + 1 generic "
@@ -107,6 +113,7 @@ def selector_section(data):
             out.append(f"- {label}: **no** ({'; '.join(misses[k])})")
         else:
             out.append(f"- {label}: yes")
+    out += lut_exceptions(rows)
     fm = []
     for p in sorted(glob.glob(os.path.join(data, "sel_*_fmax.json")),
                     key=lambda p: int(re.search(r"sel_(\d+)_fmax", p).group(1))):
@@ -137,6 +144,227 @@ def selector_section(data):
     return out, series, ns, tools
 
 
+def lut_exceptions(rows):
+    """Why the log selector has more SB_LUT4 than the chain at the n where it does."""
+    out = []
+    for n, lc, ld, gc, gd, bound, ll, lld, gl, gld, lutgoal in rows:
+        if None in (ld, gd, ll, gl) or gl <= ll:
+            continue
+        pct = 100.0 * (gl - ll) / ll
+        t = f"  - n={n}: the tree maps to {gl} SB_LUT4, the chain to {ll} (+{gl - ll}, {pct:.1f}%). "
+        if ld <= bound + 1:
+            t += (f"The chain would meet the depth goal here ({ld} <= {bound + 1}) but is {ld - gd} generic "
+                  f"level{'s' if ld - gd != 1 else ''} deeper than the tree ({ld} against {gd}), at "
+                  f"{'a better' if lld < gld else 'the same' if lld == gld else 'a worse'} LUT depth ({lld} "
+                  f"against {gld}); gapps keeps the tree (\"Small cores\" below compares the two on the examples "
+                  f"of 4 and 5 pairs).")
+        else:
+            t += f"The chain is {ld} levels deep, beyond the goal ({bound + 1}), so it cannot replace the tree here."
+        out.append(t)
+    if out:
+        equal = all(r[1] == r[3] for r in rows if None not in (r[1], r[3]))
+        out = ["", "The exceptions to \"no more cells than the chain\" are on iCE40" + (
+               " only (generic cells are equal at every n)" if equal else "") + ". The LUT mapping is abc's "
+               "(`synth_ice40`): the tree's first-valid ORs, the selects its muxes share, are logic the chain does "
+               "not have, and at these n the chain's 2:1 muxes pack into LUT4s a little better:"] + out
+    return out
+
+
+# ---- where the rest of a core comes from: netlists ------------------------------------
+
+# Operation classes of the DAG nodes, by the op `gapps emit` writes in each wire's comment.
+OP_CLASS = {"=": "comparisons", "/=": "comparisons", "<": "comparisons", "<=": "comparisons",
+            "+": "arithmetic", "-": "arithmetic", "*": "arithmetic", "abs": "arithmetic",
+            "min": "min/max", "max": "min/max",
+            "and": "and/or/not", "or": "and/or/not", "not": "and/or/not", "xor": "and/or/not",
+            "if": "if", "bitand": "bit ops", "bitor": "bit ops", "bitxor": "bit ops", "bitnot": "bit ops",
+            "shl": "bit ops", "shr": "bit ops"}
+CLASSES = ["comparisons", "arithmetic", "min/max", "and/or/not", "if", "bit ops"]
+
+
+class Netlist:
+    """One module of a yosys write_json netlist: cells, their levels (cells on the longest
+    path from an input, as ltp -noff counts), and input cones."""
+
+    def __init__(self, path, top):
+        m = json.load(open(path))["modules"][top]
+        self.ports, self.cells = m["ports"], m["cells"]
+        self.driver, self.inputs = {}, {}
+        for name, c in self.cells.items():
+            ins = []
+            for port, d in c["port_directions"].items():
+                bits = [b for b in c["connections"][port] if isinstance(b, int)]
+                if d == "output":
+                    for b in bits:
+                        self.driver[b] = name
+                else:
+                    ins += bits
+            self.inputs[name] = ins
+        self.level = {}
+        for name in self.cells:  # iterative depth-first: a deep netlist needs no recursion limit
+            stack = [name]
+            while stack:
+                c = stack[-1]
+                if c in self.level:
+                    stack.pop()
+                    continue
+                todo = [self.driver[b] for b in self.inputs[c] if b in self.driver and self.driver[b] not in self.level]
+                if todo:
+                    stack += todo
+                    continue
+                self.level[c] = 1 + max([self.level[self.driver[b]] for b in self.inputs[c] if b in self.driver] + [0])
+                stack.pop()
+
+    def arrival(self, bits):
+        return max([self.level[self.driver[b]] for b in bits if isinstance(b, int) and b in self.driver] + [0])
+
+    def depth(self):
+        return max(self.level.values(), default=0)
+
+    def cone(self, bits):
+        seen, stack = set(), [self.driver[b] for b in bits if isinstance(b, int) and b in self.driver]
+        while stack:
+            c = stack.pop()
+            if c in seen:
+                continue
+            seen.add(c)
+            stack += [self.driver[b] for b in self.inputs[c] if b in self.driver]
+        return seen
+
+
+def pair_ports(net):
+    """Output ports p<k>_cond / p<k>_<field> of a front netlist: {k: {"cond": bits, "act": bits}}."""
+    pairs = {}
+    for name, p in net.ports.items():
+        m = re.fullmatch(r"p(\d+)_(.+)", name)
+        if m and p["direction"] == "output":
+            e = pairs.setdefault(int(m.group(1)), {"cond": [], "act": []})
+            e["cond" if m.group(2) == "cond" else "act"] += p["bits"]
+    return pairs
+
+
+def verilog_wires(text):
+    """From the emitted core: the op of each expression wire t<N> (its comment), the
+    expression wire each pair wire reads (None for a literal), and the literal pair fields."""
+    op, alias, literal = {}, {}, 0
+    for m in re.finditer(r"^\s*wire\b[^=;]*?\b(t\d+(?:_\w+)?|p\d+_\w+)\s*=\s*([^;]*);(?:\s*//\s*\((\S+))?",
+                         text, re.M):
+        name, rhs, o = m.groups()
+        if name.startswith("t"):
+            if o:
+                op[name] = o
+        else:
+            t = re.search(r"\b(t\d+(?:_\w+)?)\b", rhs)
+            alias[name] = t.group(1) if t else None
+            if not t and not name.endswith("_cond") and re.fullmatch(r"\(?-?\d+'[bd]\d+\)?", rhs.strip()):
+                literal += 1
+    return op, alias, literal
+
+
+def chain_depth(arr):
+    """Unit-delay depth of the chain over per-pair arrival times (cond, data), no
+    optimization: sel_chain_k = c_k ? d_k : sel_chain_(k+1); sel_any an OR tree."""
+    cur = 0
+    for c, d in reversed(arr):
+        cur = max(c, d, cur) + 1
+    return max(cur, max(c for c, _ in arr) + clog2(len(arr)))
+
+
+def tree_depth(arr):
+    """The same for the generated tree: (v, d) = (v1 | v2, v1 ? d1 : d2), an odd last
+    node passed through, then sel_out = v ? d : dflt."""
+    if len(arr) <= 3:  # gapps emits the chain there
+        return chain_depth(arr)
+    nodes = list(arr)
+    while len(nodes) > 1:
+        nxt = []
+        for j in range(0, len(nodes), 2):
+            if j + 1 == len(nodes):
+                nxt.append(nodes[j])
+                continue
+            (v1, d1), (v2, d2) = nodes[j], nodes[j + 1]
+            nxt.append((max(v1, v2) + 1, max(v1, d1, d2) + 1))
+        nodes = nxt
+    v, d = nodes[0]
+    return max(v, d) + 1
+
+
+def read_ltp(path):
+    try:
+        with open(path) as f:
+            m = re.search(r"\(length=(\d+)\)", f.read())
+            return int(m.group(1)) if m else None
+    except OSError:
+        return None
+
+
+def stat_cells(path):
+    rep = load(path)
+    if not rep:
+        return None
+    return sum(m["num_cells"] for m in rep["modules"].values())
+
+
+def attribution(data, name, core_name):
+    """The figures of one example's front and nodes, or None when the bench left none."""
+    fpath = os.path.join(data, f"ex_{name}_front_net.json")
+    npath = os.path.join(data, f"ex_{name}_nodes_net.json")
+    vpath = os.path.join(data, f"ex_{name}.v")
+    if not (os.path.exists(fpath) and os.path.exists(npath) and os.path.exists(vpath)):
+        return None
+    with open(vpath) as f:
+        op, alias, literal = verilog_wires(f.read())
+    # Whether the example's source has a merger function that adds (the source named
+    # in the emitted file's header, when it is still there).
+    merge_plus = False
+    with open(vpath) as f:
+        m = re.search(r"^// \S+\.v: generated by gapps \S+ from (.+); do not edit\.$", f.readline())
+    if m and os.path.exists(m.group(1)):
+        with open(m.group(1)) as f:
+            merge_plus = re.search(r"\(defmerge\s+\S+\s+\([^)]*\)\s+\(\+", f.read()) is not None
+    front = Netlist(fpath, core_name)
+    pairs = pair_ports(front)
+    cbits = [b for e in pairs.values() for b in e["cond"]]
+    abits = [b for e in pairs.values() for b in e["act"]]
+    cc, ca = front.cone(cbits), front.cone(abits)
+    arr = [(front.arrival(pairs[k]["cond"]), front.arrival(pairs[k]["act"])) for k in sorted(pairs)]
+    a = {"cells": len(front.cells), "depth": front.depth(), "ltp": read_ltp(os.path.join(data, f"ex_{name}_front_ltp.txt")),
+         "cond_only": len(cc - ca), "act_only": len(ca - cc), "both": len(cc & ca),
+         "cond_at": max((c for c, _ in arr), default=0), "act_at": max((d for _, d in arr), default=0),
+         "arr": arr, "literal": literal, "fields": sum(1 for k in alias if not k.endswith("_cond")),
+         "const_true": [k for k in alias if k.endswith("_cond") and alias[k] is None],
+         "model": (chain_depth(arr), tree_depth(arr)) if arr else (None, None),
+         "act_ops": {}, "merge_plus": merge_plus}
+    for k, t in alias.items():
+        if t is not None and not k.endswith("_cond") and t in op:
+            a["act_ops"][op[t]] = a["act_ops"].get(op[t], 0) + 1
+    # Cells by operation: with every t<N> cut, a cell belongs to the node whose output
+    # (the t<N> port, or the pair wire that took over the driver of an aliased t<N>) it feeds.
+    nodes = Netlist(npath, core_name)
+    owners = {}
+    for pname, p in nodes.ports.items():
+        if p["direction"] != "output":
+            continue
+        node = pname if pname in op else alias.get(pname)
+        if node is None or node not in op:
+            continue
+        for c in nodes.cone(p["bits"]):
+            owners.setdefault(c, set()).add(OP_CLASS.get(op[node], op[node]))
+    byclass = {}
+    for c in nodes.cells:
+        cls = owners.get(c, set())
+        key = next(iter(cls)) if len(cls) == 1 else ("shared" if cls else "unattributed")
+        byclass[key] = byclass.get(key, 0) + 1
+    a["byclass"], a["nodes_cells"] = byclass, len(nodes.cells)
+    share = {}
+    for s in ("linear", "log"):
+        for k in (1, 0):
+            share[(s, k)] = (read_ltp(os.path.join(data, f"ex_{name}_{s}_share{k}_ltp.txt")),
+                             stat_cells(os.path.join(data, f"ex_{name}_{s}_share{k}_stat.json")))
+    a["share"] = share
+    return a
+
+
 def examples_section(data):
     names = sorted(os.path.basename(p)[3:-13] for p in glob.glob(os.path.join(data, "ex_*_generic.json")))
     if not names:
@@ -152,6 +380,7 @@ def examples_section(data):
                "| selector depth lin / log | depth beyond the selector (log) | core LUT4 lin / log | core LUT depth lin / log "
                "| selector LUT depth lin / log | from |")
     out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|")
+    cores = {}
     for name in names:
         eg = load(os.path.join(data, f"ex_{name}_generic.json"))
         ei = load(os.path.join(data, f"ex_{name}_ice40.json"))
@@ -179,6 +408,200 @@ def examples_section(data):
         out.append(f"| {name} | {eg['pairs'] if eg else '-'} | {fmt(bits)} | {two(cg, 'cells')} | {two(cg, 'depth')} "
                    f"| {two(xg, 'cells')} | {two(xg, 'depth')} | {fmt(beyond)} | {two(ci, 'lut4')} "
                    f"| {two(ci, 'lutDepth')} | {two(xi, 'lutDepth')} | `{fmt(start)}` |")
+        cores[name] = {"pairs": eg["pairs"] if eg else None, "g": cg, "i": ci, "module": eg["module"] if eg else None}
+    out += small_cores(cores)
+    out += where_the_rest_comes_from(data, cores)
+    return out
+
+
+def small_cores(cores):
+    """The examples of 4 and 5 pairs, where a chain would also meet the depth goal: the
+    linear core is what a chain there would give."""
+    rows = []
+    for name, c in cores.items():
+        if c["pairs"] not in (4, 5) or None in c["g"] or None in c["i"]:
+            continue
+        (gl, gg), (il, ig) = c["g"], c["i"]
+        rows.append(f"| {name} | {c['pairs']} | {gl['cells']['total']} / {gg['cells']['total']} | {gl['depth']} / "
+                    f"{gg['depth']} | {il['lut4']} / {ig['lut4']} | {il['lutDepth']} / {ig['lutDepth']} |")
+    if not rows:
+        return []
+    good, bad = [], []
+    for name, c in cores.items():
+        if c["pairs"] not in (4, 5) or None in c["g"] or None in c["i"]:
+            continue
+        (gl, gg), (il, ig) = c["g"], c["i"]
+        worse = [m for m, x, y in (("cells", gl["cells"]["total"], gg["cells"]["total"]), ("depth", gl["depth"], gg["depth"]),
+                                    ("SB_LUT4", il["lut4"], ig["lut4"]), ("LUT depth", il["lutDepth"], ig["lutDepth"]))
+                 if y > x]
+        (bad if worse else good).append(f"{name} ({', '.join(worse)})" if worse else name)
+    verdict = (f"The tree core is no larger and no deeper on both targets in {len(good)} of {len(good) + len(bad)} "
+               f"({', '.join(good) or 'none'})" + (f"; worse with the tree: {'; '.join(bad)}" if bad else "") + ".")
+    return ["", "Small cores. At 4 and 5 pairs the chain would also meet the generic depth goal and the tree of the "
+            "selector alone takes one SB_LUT4 more (above); on the examples of that size the linear core is what a "
+            "chain would give, so they show what the tree buys or costs in place (linear / log):", "",
+            "| example | pairs | cells | depth | SB_LUT4 | LUT depth |", "|---|---:|---:|---:|---:|---:|"] + rows + ["", verdict]
+
+
+def where_the_rest_comes_from(data, cores):
+    att = {}
+    for name, c in cores.items():
+        if c["module"]:
+            a = attribution(data, name, c["module"] + "_core")
+            if a:
+                att[name] = a
+    if not att:
+        return []
+    out = ["", "### Where the rest of a core comes from (generic)", ""]
+    out.append("The selector's inputs are the pair wires `p<k>_cond` and `p<k>_<field>`; everything in front of "
+               "them (the \"front\") is the program's own logic: comparators, arithmetic, merger functions, prio "
+               "guards. `selector.bench.sh` cuts the emitted core there (the pair wires made outputs, every cell "
+               "outside their input cone deleted, then the same `synth -flatten`), and counts levels on the "
+               "netlist as `ltp -noff` does. Conditions / actions / both: the front's cells in the input cone of "
+               "the conditions only, of the actions only, of both. \"Arrive\": the latest level at which a "
+               "condition, an action reaches the selector. Core minus front is what the selector costs in place, "
+               "after synthesis optimized across the cut (it can be negative). Composed depth: the front's arrival "
+               "times put through the selector's structure, one level per 2:1 mux or OR, nothing optimized "
+               "(constants are not folded, so it overestimates where actions or conditions are constant).")
+    out.append("")
+    out.append("| example | pairs | front cells | conditions / actions / both | front depth | conditions arrive "
+               "| actions arrive | core cells lin / log | core − front lin / log | core depth lin / log "
+               "| core depth − front depth lin / log | composed depth lin / log |")
+    out.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    notes = []
+    for name, a in att.items():
+        (gl, gg) = cores[name]["g"]
+        if gl is None or gg is None:
+            continue
+        if a["ltp"] is not None and a["ltp"] != a["depth"]:
+            notes.append(f"{name}: the front depth counted here ({a['depth']}) differs from ltp's ({a['ltp']})")
+        cl, cg = gl["cells"]["total"], gg["cells"]["total"]
+        out.append(f"| {name} | {cores[name]['pairs']} | {a['cells']} | {a['cond_only']} / {a['act_only']} / "
+                   f"{a['both']} | {a['depth']} | {a['cond_at']} | {a['act_at']} | {cl} / {cg} | "
+                   f"{cl - a['cells']} / {cg - a['cells']} | {gl['depth']} / {gg['depth']} | "
+                   f"{gl['depth'] - a['depth']} / {gg['depth'] - a['depth']} | {a['model'][0]} / {a['model'][1]} |")
+    if notes:
+        out += ["", "Check failed: " + "; ".join(notes) + "."]
+    out.append("")
+    out.append("The front's cells by operation, with every expression wire `t<N>` cut as well, so that each DAG node "
+               "is synthesized alone (no optimization across nodes, hence the total differs from the front's): "
+               "a cell counts for the class of the node whose output it feeds, \"shared\" when it feeds nodes of "
+               "two classes (logic abc shares between them). Merger functions are not a class of their own: gapps "
+               "inlines them into the actions (a `defmerge` of `+` is an adder there), and mergeability tests into "
+               "the conditions.")
+    out.append("")
+    cols = CLASSES + ["shared", "unattributed"]
+    present = [c for c in cols if any(a["byclass"].get(c) for a in att.values())]
+    out.append("| example | " + " | ".join(present) + " | sum (nodes alone) | front |")
+    out.append("|---|" + "---:|" * (len(present) + 2))
+    for name, a in att.items():
+        out.append(f"| {name} | " + " | ".join(str(a["byclass"].get(c, 0)) for c in present)
+                   + f" | {a['nodes_cells']} | {a['cells']} |")
+    # opt_share, and whether the spelled-out flow is synth's
+    srows, reproduced, moved = [], True, []
+    for name, a in att.items():
+        (gl, gg) = cores[name]["g"]
+        sh = a["share"]
+        if any(v is None for pair in sh.values() for v in pair) or gl is None or gg is None:
+            continue
+        if (sh[("linear", 1)] != (gl["depth"], gl["cells"]["total"])
+                or sh[("log", 1)] != (gg["depth"], gg["cells"]["total"])):
+            reproduced = False
+        if sh[("linear", 1)] != sh[("linear", 0)] or sh[("log", 1)] != sh[("log", 0)]:
+            moved.append(name)
+        srows.append(f"| {name} | {sh[('linear', 1)][0]} / {sh[('log', 1)][0]} | {sh[('linear', 0)][0]} / "
+                     f"{sh[('log', 0)][0]} | {sh[('linear', 1)][1]} / {sh[('log', 1)][1]} | "
+                     f"{sh[('linear', 0)][1]} / {sh[('log', 0)][1]} |")
+    if srows:
+        out.append("")
+        out.append("yosys's `synth -flatten` written out pass by pass (as `help synth` and `help opt` list them), "
+                   "with and without `opt_share`, the resource sharing inside `opt -full` (two cells of one type that "
+                   "share an input and feed the two data inputs of one mux become one cell, the mux moved to their "
+                   "other inputs). " + ("With `opt_share` it reproduces `gapps synth`'s depth and cells of every core "
+                                    "exactly, so the columns without it isolate that one pass."
+                                    if reproduced else
+                                    "**With `opt_share` it does not reproduce `gapps synth`'s figures of every "
+                                    "core**, so the columns without it are not a clean comparison."))
+        out.append("")
+        out.append("| example | depth with opt_share lin / log | without | cells with opt_share lin / log | without |")
+        out.append("|---|---:|---:|---:|---:|")
+        out += srows
+    out += outliers(att, cores, moved)
+    return out
+
+
+def outliers(att, cores, moved):
+    """Why a log core is deeper, or larger, than its linear core, from the figures above."""
+    out = []
+    for name, a in att.items():
+        (gl, gg) = cores[name]["g"]
+        if gl is None or gg is None:
+            continue
+        sh = a["share"]
+        if gg["depth"] > gl["depth"]:
+            t = (f"- **{name}: the log core is deeper than the linear one ({gg['depth']} against {gl['depth']}).** "
+                 f"The front is {a['depth']} levels deep; its conditions arrive by level {a['cond_at']} and its "
+                 f"actions by level {a['act_at']}. ")
+            if name in moved and sh[("log", 0)][0] is not None and sh[("log", 0)][0] < sh[("log", 1)][0]:
+                d0, c0, c1 = sh[("log", 0)][0], sh[("log", 0)][1], sh[("log", 1)][1]
+                sums, acts = a["act_ops"].get("+", 0) + a["act_ops"].get("-", 0), sum(a["act_ops"].values())
+                merge = a["merge_plus"]
+                t += (f"Without `opt_share` the log core is {d0} deep and {c0} cells, against {gg['depth']} and "
+                      f"{c1} with it. {sums} of the {acts} action wires that are not literals are sums or "
+                      f"differences" + (" (the example's merger functions, `defmerge` of `+` in its source, are "
+                                         "inlined into the actions as adders)" if merge else "") +
+                      f", so the two data inputs of a first-level tree mux, `sel_<a>_<b>_d = p<a>_cond ? ... : ...`, "
+                      f"can be two adders with an operand in common, and opt_share makes one adder of the two "
+                      f"behind a mux on their other operands. That "
+                      f"saves {c1 - c0 if c1 > c0 else c0 - c1} cells and puts the pair condition (arriving at level "
+                      f"{a['cond_at']} at the latest) in front of the adder instead of beside it: {gg['depth'] - d0} "
+                      f"of the levels. No chain mux has two sums on its inputs (each has one pair's action and the "
+                      f"rest of the chain), so opt_share does nothing to the linear core. ")
+                rest = d0 - gl["depth"]
+            else:
+                rest = gg["depth"] - gl["depth"]
+            if rest > 0:
+                late = max(max(c, d) for c, d in a["arr"])
+                lk = [str(k) for k, (c, d) in enumerate(a["arr"]) if max(c, d) >= late - 1]
+                n = len(a["arr"])
+                t += (f"The remaining {rest} level{'s' if rest != 1 else ''} the composed depths show as well "
+                      f"({a['model'][0]} for the chain, {a['model'][1]} for the tree): pair k's inputs pass k + 1 "
+                      f"muxes of the chain but ceil(log2 n) + 1 = {clog2(n) + 1} levels of the tree, and the inputs "
+                      f"arriving last (within a level of {late}) are those of pair{'s' if len(lk) > 1 else ''} "
+                      f"{', '.join(lk)}, which pass {', '.join(str(int(k) + 1) for k in lk)} muxes of the chain "
+                      f"(arrivals per pair, condition / action: " + ", ".join(f"{c}/{d}" for c, d in a["arr"]) +
+                      ").")
+            out.append(t)
+        if gg["cells"]["total"] > gl["cells"]["total"]:
+            cl, cg = gl["cells"]["total"], gg["cells"]["total"]
+            mux = (gl["cells"]["byType"].get("$_MUX_", 0), gg["cells"]["byType"].get("$_MUX_", 0))
+            t = (f"- **{name}: the log core has more cells than the linear one ({cg} against {cl}, "
+                 f"+{100.0 * (cg - cl) / cl:.0f}%).** In place, after the front's {a['cells']} cells, the chain "
+                 f"costs {cl - a['cells']} cells and the tree {cg - a['cells']}. ")
+            if a["fields"] and a["literal"] == a["fields"]:
+                t += (f"{a['literal']} of the {a['fields']} pair fields are literals"
+                      + (f", and the condition of pair {', '.join(k[1:-5] for k in a['const_true'])} is the "
+                         f"constant 1 (so sel_any is 1 and no pair after it matters)" if a["const_true"] else "")
+                      + ". With a constant on one data input, a chain mux `c ? k : rest` folds into one AND or OR "
+                        "of its condition per bit, which abc then treats as plain boolean logic; the tree keeps its "
+                        "first-valid ORs (the selects of its muxes) and real muxes where both inputs are results of "
+                        f"subtrees ($_MUX_ cells: {mux[0]} in the linear core, {mux[1]} in the log core)."
+                      + (f" That the chain is no mux chain any more shows in its depth: {gl['depth']} levels, where "
+                         f"the composed depth of a chain of muxes is {a['model'][0]} (abc rebalances boolean logic, "
+                         f"not a chain of data muxes)." if a["model"][0] and a["model"][0] > gl["depth"] + 1 else "")
+                      + (f" The log core is still the shallower one ({gg['depth']} against {gl['depth']})."
+                         if gg["depth"] < gl["depth"] else ""))
+            else:
+                ratios = [100.0 * (c["g"][1]["cells"]["total"] - c["g"][0]["cells"]["total"])
+                          / c["g"][0]["cells"]["total"] for c in cores.values() if None not in c["g"]]
+                t += (f"The selectors alone have equal cells (the table above); in place, synthesis optimizes "
+                      f"across the cut differently for the two shapes, and over the examples that puts the log "
+                      f"core at {min(ratios):+.0f}% to {max(ratios):+.0f}% of the linear core's cells; this one "
+                      f"is at {100.0 * (cg - cl) / cl:+.0f}%, the same depth or less "
+                      f"({gg['depth']} against {gl['depth']}).")
+            out.append(t)
+    if out:
+        out = ["", "Outliers, from the figures above:", ""] + out
     return out
 
 

@@ -35,6 +35,7 @@
 // hdl/ (same structures as hdl/gapps_sel_*.v): one named wire per node, named by
 // the pairs it covers, which keeps the file self-contained, avoids a module name
 // shared between two emitted designs, and keeps Verilator away from UNOPTFLAT.
+// One difference from hdl/: `log` with at most 3 pairs is the chain (see selector()).
 // Cost: O(nodes + pairs x fields) time and output.
 #include "verilog.h"
 
@@ -555,9 +556,22 @@ private:
     dflt += "}";
     if (fields().size() == 1) dflt = defaultLit(0);
     std::string vec = fmt::format("[{}:0] ", w - 1);
-    if (opts_.selector == SelectorKind::Linear) {
+    // `log` with N <= 3 pairs emits the chain: there the chain is no deeper than the
+    // tree (N <= ceil(log2(2N)) levels) and has as many generic cells, but it maps to
+    // fewer iCE40 LUTs, because the tree needs shared select ORs the chain does not
+    // (3 pairs of 16 bits, synth_ice40 of yosys 0.23: 33 SB_LUT4 against 35). From 4
+    // pairs on the tree is a level shallower, so it stays (bench/results/selector.md
+    // has the exceptions at 4, 5 and 7). Cost: none in depth or cells.
+    const bool chain = opts_.selector == SelectorKind::Linear || n <= 3;
+    if (chain) {
+      if (opts_.selector == SelectorKind::Linear)
+        s += "    // ---- selector `linear`, generated: a priority chain of 2:1 muxes from the last pair\n";
+      else
+        s += fmt::format(
+            "    // ---- selector `log`, generated for N = {} <= 3 pairs as the chain (as shallow as the\n"
+            "    // tree there, N <= ceil(log2(2N)), in fewer iCE40 LUTs): 2:1 muxes from the last pair\n",
+            n);
       s += fmt::format(
-          "    // ---- selector `linear`, generated: a priority chain of 2:1 muxes from the last pair\n"
           "    // to the first, sel_chain_i = p<i>_cond ? data_i : sel_chain_(i+1), the last falling\n"
           "    // back on the defaults. Data is the concatenation of a pair's field wires ({} bits).\n"
           "    // Depth: N = {} mux levels (never rebalanced by synthesis); size: N muxes of W bits\n"

@@ -219,6 +219,31 @@ TEST(VerilogEmit, PortListsMatchTheManifest) {
   }
 }
 
+// n pairs (if c<i> (do f d<i>)), the first true one winning: the selector alone.
+std::string selectorProgram(int n) {
+  std::string s = "(module sel)\n(declare-inputs";
+  for (int i = 0; i < n; ++i) s += fmt::format(" (c{} bool) (d{} (uint 8))", i, i);
+  s += ")\n(declare-action-vector (f (uint 8)))\n(top-goal (or";
+  for (int i = 0; i < n; ++i) s += fmt::format(" (if c{} (do f d{}))", i, i);
+  return s + "))\n";
+}
+
+// `log` is the chain up to 3 pairs (as shallow as the tree there, fewer iCE40
+// LUTs) and the tree from 4 on, where the tree is a level shallower.
+TEST(VerilogEmit, LogSelectorIsTheChainUpToThreePairs) {
+  for (int n = 1; n <= 5; ++n) {
+    auto c = compileText("sel.gapps", selectorProgram(n), {});
+    ASSERT_TRUE(c->ok()) << c->diags.render();
+    ASSERT_EQ(c->program->pairs.size(), static_cast<size_t>(n));
+    EmitResult r = emit(*c, SelectorKind::Log);
+    ASSERT_TRUE(r.ok());
+    const bool chain = r.verilog.find("wire [7:0] sel_chain_0 = p0_cond ? p0_f : ") != std::string::npos;
+    const bool tree = r.verilog.find("wire sel_0_1_v = p0_cond | p1_cond;") != std::string::npos;
+    EXPECT_EQ(chain, n <= 3) << "n = " << n << ":\n" << r.verilog;
+    EXPECT_EQ(tree, n >= 4) << "n = " << n << ":\n" << r.verilog;
+  }
+}
+
 // ---- meaning: co-simulation with Icarus Verilog against the evaluator ----------
 
 std::string bitsOf(i128 v, int w) {
@@ -442,6 +467,14 @@ TEST_F(VerilogSim, HarnessCatchesAMismatch) {
   EXPECT_NE(bad.log.find("FAIL core vector 7"), std::string::npos) << bad.log;
   EXPECT_NE(bad.log.find("FAIL registered vector 7"), std::string::npos) << bad.log;
   fs::remove_all(dir);
+}
+
+// Both shapes of `log`, 3 pairs (the chain) and 4 (the tree), against the evaluator.
+TEST_F(VerilogSim, LogSelectorOnBothSidesOfThreePairs) {
+  for (int n : {3, 4}) {
+    auto c = compileText("sel.gapps", selectorProgram(n), {});
+    coSimulate(*c, fmt::format("sel{}", n), 120);
+  }
 }
 
 TEST_F(VerilogSim, Examples) {
