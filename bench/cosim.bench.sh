@@ -91,6 +91,6 @@ done
       pct2 = 100 * $5 / $3
       verdict = pct >= 30 ? "meets" : pct2 >= 30 ? "meets only with two threads" : "misses"
       printf "- %s: the loop keeps %.0f%% of the bare model'"'"'s speed (%.0f%% with two threads) and %s the 30%% goal; the evaluator alone runs at %.0f%% of the model.\n", $1, pct, 100 * $5 / $3, verdict, 100 * $4 / $3 }'
-  echo "- Where the time goes: the loop costs about the sum of the evaluator and the model, and the reference evaluator (an interpreter over the expression DAG, one \`ExprDag::apply\` per node) is the slower side by far: the loop can never exceed the evaluator's own speed. The model is Verilator's compiled C++; the gap grows with the program, since both do work proportional to the nodes."
+  echo "- Where the time goes: the loop costs about the sum of the model and the evaluator, plus the vector generation both include. The reference evaluator (compiler/eval.h) runs compiled steps, the common operations inline, and per vector computes only the conditions of the pairs in order up to the first true one and that pair's action, so its work depends on where the first true pair lies, not on the whole program; the *evaluator alone* column says whether it or the model bounds the loop. \`--threads 2\` moves the evaluator to a second thread: on a shared 2-core machine, with the evaluator this cheap, handing batches between threads can cost as much as it saves."
 }  >"$out"
 echo "cosim.bench: wrote $out" >&2

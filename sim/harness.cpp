@@ -32,7 +32,10 @@
 // The vectors and the evaluator's results are computed in batches, by T - 1
 // worker threads and the main thread (--threads, default 1); the main thread
 // alone clocks the model and compares, in order, so the output does not depend
-// on T. The evaluator is the slower side of the loop by far (bench/results.md).
+// on T. Since the evaluator computes only the conditions up to the first true
+// pair and that pair's action (eval.h), it is no longer the slower side
+// (bench/results/cosim.md); on two shared cores a second thread made the loop
+// slower there (handing batches over costs about what it saves).
 //
 // `--only model` and `--only evaluator` run one side of the same loop alone, for
 // the benchmark (bench/cosim.bench.sh): the vectors are generated in all three
@@ -223,13 +226,14 @@ public:
       bt.inputs.resize(bt.count * ni);
       bt.exp.resize(bt.count * no);
       std::vector<i128> v;
-      Outputs e(no);
+      // One result for the batch, filled in place: no allocation per vector.
+      EvalResult r;
       for (uint64_t j = 0; j < bt.count; ++j) {
         src.at(bt.first + j, v);
         std::copy(v.begin(), v.end(), bt.inputs.begin() + static_cast<std::ptrdiff_t>(j * ni));
         if (useEval) {
-          encode(ev.run(v), e);
-          std::copy(e.begin(), e.end(), bt.exp.begin() + static_cast<std::ptrdiff_t>(j * no));
+          ev.run(v, r);
+          encode(r, bt.exp.data() + j * no);
         }
       }
     };
@@ -322,7 +326,7 @@ public:
   }
 
 private:
-  void encode(const EvalResult& r, Outputs& out) const {
+  void encode(const EvalResult& r, uint64_t* out) const {
     for (size_t f = 0; f < nf_; ++f) out[f] = rawBits(r.fields[f], width_[f]);
     out[nf_] = r.error ? 1 : 0;
   }
@@ -432,9 +436,10 @@ private:
     out += fmt::format("mismatch {}: cycle {} ({}), {}\n", mismatches_, cycle,
                        reset ? std::string("a reset cycle") : fmt::format("vector {}", vector), when);
     out += fmt::format("  inputs    {}{}\n", reset ? "rst=1 " : "", formatInputs(in));
-    // The evaluator's node values for `in`, for the pair and action texts.
+    // The evaluator's node values for `in`, for the pair and action texts:
+    // every node's (runAll), since actionsMatching reads every pair's action.
     int expPair = -1;
-    if (!reset) expPair = ev_.run(in).pair;
+    if (!reset) expPair = ev_.runAll(in).pair;
     out += fmt::format("  expected  {}\n", formatOutputs(exp));
     if (reset)
       out += "            the defaults, in reset\n";

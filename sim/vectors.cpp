@@ -15,17 +15,6 @@ uint64_t cornerBudget(uint64_t total) { return std::min<uint64_t>(total / 4, kMa
 
 }  // namespace
 
-uint64_t SplitMix64::next() {
-  uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-uint64_t SplitMix64::below(uint64_t n) {
-  return static_cast<uint64_t>((static_cast<unsigned __int128>(next()) * n) >> 64);
-}
-
 std::vector<i128> cornerValues(const InputDecl& in) {
   if (in.type.kind == VType::Bool) return {0, 1};
   ValueType t = in.type.valueType();
