@@ -72,8 +72,16 @@ add_library(gapps_gen STATIC ${CMAKE_SOURCE_DIR}/tests/gen/gen.cpp)
 target_include_directories(gapps_gen PUBLIC ${CMAKE_SOURCE_DIR}/tests/gen)
 add_executable(gapps-gen ${CMAKE_SOURCE_DIR}/tests/gen/gapps_gen_main.cpp)
 target_link_libraries(gapps-gen PRIVATE gapps_gen gapps_core CLI11::CLI11)
-add_executable(gapps_reduce_bench ${CMAKE_SOURCE_DIR}/bench/reduce_bench.cpp)
+add_executable(gapps_reduce_bench ${CMAKE_SOURCE_DIR}/bench/reduce_bench.cpp ${CMAKE_SOURCE_DIR}/compiler/driver/jemalloc_conf.cpp)
 target_link_libraries(gapps_reduce_bench PRIVATE gapps_core)
+# jemalloc (Debian libjemalloc-dev) for the tool and the benchmark, with transparent
+# huge pages (compiler/driver/jemalloc_conf.cpp says why). Not in the sanitizer
+# builds, whose runtimes bring their own allocator.
+if(NOT GAPPS_SANITIZE AND NOT GAPPS_FUZZ)
+  find_library(JEMALLOC_LIB jemalloc REQUIRED)
+  target_link_libraries(gapps PRIVATE ${JEMALLOC_LIB})
+  target_link_libraries(gapps_reduce_bench PRIVATE ${JEMALLOC_LIB})
+endif()
 
 enable_testing()
 file(GLOB GAPPS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)

@@ -62,7 +62,8 @@ for kind in bench-rules bench-deep bench-wide; do
     prev=$n
   done
   for n in $SIZES; do
-    if [ "${pairs[$kind,$n]}" -ge 100000 ]; then
+    # The largest size of each kind (bench-deep's 100,000 makes 99,160 pairs).
+    if [ "$n" = "${SIZES##* }" ]; then
       ok=$(awk -v c="${cpu[$kind,$n]}" 'BEGIN { print (c < 1.0) ? "yes" : "no" }')
       verdict+="- $kind, ${pairs[$kind,$n]} pairs: reduction ${cpu[$kind,$n]} s CPU (${red[$kind,$n]} s wall): under 1 s: **$ok**"$'\n'
     fi
@@ -95,13 +96,13 @@ fi
   echo "|---|---|---|---|---|---|---|---|---|---|"
   printf "%s" "$rows"
   echo
-  echo "Growth across each 10x step (reduction CPU time; 10 is linear):"
+  echo "Growth across each 10x step (reduction CPU time; 10 is linear). Times at small sizes are dominated by fixed costs, and from 10,000 to 100,000 pairs the working set leaves the caches; the instruction counts below are the measure of the work done:"
   echo
   echo "| kind | pairs | pairs ratio | time ratio |"
   echo "|---|---|---|---|"
   printf "%s" "$ratios"
   echo
-  echo "The 100,000-pair programs:"
+  echo "The largest programs (the goal: 100,000 pairs in under 1 s):"
   echo
   printf "%s" "$verdict"
   echo

@@ -8,6 +8,7 @@ pkgs=(
   libgtest-dev googletest               # unit tests
   libz3-dev                             # gapps check (SMT)
   libabsl-dev                           # flat hash maps in the reduction's hot paths
+  libjemalloc-dev                       # the allocator of the gapps tool (huge pages)
   clang libclang-rt-14-dev              # libFuzzer and sanitizers
   verilator iverilog yosys              # co-simulation, lint, synthesis
   nextpnr-ice40 fpga-icestorm           # iCE40 place and route, bitstream
