@@ -6,6 +6,7 @@
 #   - --vcd: the waveform file is written, with its header and the clock;
 #   - the model cache: a run builds the model, a second identical run reuses it
 #     (no build, the same cache entry, the same executable).
+#   - progress: a long run prints progress lines on stderr.
 # Usage: tests/cosim/rules.sh GAPPS CACHE_DIR
 source "$(dirname "$0")/lib.sh"
 gapps=$1
@@ -69,4 +70,14 @@ stamp2=$(stat -c '%i %Y' "$vcache"/model-*/harness 2>/dev/null || true)
 [ -n "$entries1" ] && [ "$(echo "$entries1" | wc -w)" = 1 ] || fail "cache: expected one model entry, got '$entries1'"
 [ "$entries1" = "$entries2" ] || fail "cache: the entries changed from '$entries1' to '$entries2'"
 [ -n "$stamp1" ] && [ "$stamp1" = "$stamp2" ] || fail "cache: the model executable changed ('$stamp1' -> '$stamp2')"
+
+# Progress on a long run: a line every 2 s on stderr (one per line when stderr is
+# not a terminal). 60 million vectors take about 12 s here (the model is cached
+# by the loop above), and still more than 2 s on a machine several times faster.
+rc=0
+"$gapps" cosim "$dd" --selector log --vectors 60000000 --cache-dir "$cache" >"$tmp/long.log" 2>"$tmp/long.err" || rc=$?
+[ "$rc" = 0 ] || { fail "long run: gapps cosim exited $rc"; tail -5 "$tmp/long.err" >&2; }
+expect_clean "$tmp/long.log" 60000000 1
+grep -qE '[0-9]+% \([0-9]+/60000000 vectors\), 0 mismatches, [0-9]+ vectors/s' "$tmp/long.err" \
+  || { fail "long run: no progress line on stderr"; tail -5 "$tmp/long.err" >&2; }
 finish
