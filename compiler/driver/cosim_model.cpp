@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <vector>
@@ -234,6 +235,12 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
 
   std::cerr << fmt::format("gapps cosim: building the Verilator model of '{}' ({}){}; log in {}/build.log\n",
                            r.module, r.label, rtObjects.empty() ? ", with Verilator's runtime" : "", build);
+  {
+    // The command first in the build's log (the run appends to it), so that what
+    // the model was built with (the speed flags, --trace or not) can be read back.
+    std::ofstream log(build + "/build.log", std::ios::app);
+    log << "$ " << joinWords(argv) << "\n";
+  }
   eda::RunResult run = eda::run(argv, build, "build.log");
   if (!run.ok() || !isExecutable(build + "/obj/harness")) {
     *err = run.started ? fmt::format("the Verilator build failed (exit {}); the end of {}/build.log:\n{}",

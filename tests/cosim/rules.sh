@@ -6,6 +6,8 @@
 #   - --vcd: the waveform file is written, with its header and the clock;
 #   - the model cache: a run builds the model, a second identical run reuses it
 #     (no build, the same cache entry, the same executable).
+#   - the Verilator flags: -O3 --x-assign fast --x-initial fast --noassert, and
+#     --trace only with --vcd;
 #   - progress: a long run prints progress lines on stderr.
 # Usage: tests/cosim/rules.sh GAPPS CACHE_DIR
 source "$(dirname "$0")/lib.sh"
@@ -70,6 +72,22 @@ stamp2=$(stat -c '%i %Y' "$vcache"/model-*/harness 2>/dev/null || true)
 [ -n "$entries1" ] && [ "$(echo "$entries1" | wc -w)" = 1 ] || fail "cache: expected one model entry, got '$entries1'"
 [ "$entries1" = "$entries2" ] || fail "cache: the entries changed from '$entries1' to '$entries2'"
 [ -n "$stamp1" ] && [ "$stamp1" = "$stamp2" ] || fail "cache: the model executable changed ('$stamp1' -> '$stamp2')"
+
+# The Verilator flags: the speed flags always, --trace only when a waveform is
+# asked for (the first line of a model's build.log is its Verilator command).
+flags='-O3 --x-assign fast --x-initial fast --noassert'
+head -1 "$vcache"/model-*/build.log | grep -q -- "$flags" || fail "flags: the --vcd model was not built with '$flags'"
+head -1 "$vcache"/model-*/build.log | grep -q -- ' --trace' || fail "flags: the --vcd model was built without --trace"
+before=$(cd "$vcache" && ls -d model-*)
+rc=0
+"$gapps" cosim "$dd" --selector log --vectors 200 --cache-dir "$vcache" --no-progress >"$tmp/notrace.log" 2>&1 || rc=$?
+[ "$rc" = 0 ] || fail "flags: gapps cosim without --vcd exited $rc"
+for m in $(cd "$vcache" && ls -d model-*); do
+  [ "$m" = "$before" ] && continue
+  head -1 "$vcache/$m/build.log" | grep -q -- "$flags" || fail "flags: the model without --vcd was not built with '$flags'"
+  head -1 "$vcache/$m/build.log" | grep -q -- ' --trace' && fail "flags: the model without --vcd was built with --trace"
+done
+[ "$(cd "$vcache" && ls -d model-* | wc -l)" = 2 ] || fail "flags: a run without --vcd should have built a second model"
 
 # Progress on a long run: a line every 2 s on stderr (one per line when stderr is
 # not a terminal). 60 million vectors take about 12 s here (the model is cached
