@@ -90,15 +90,6 @@ std::string quote(const std::string& s) {
   return out + "\"";
 }
 
-// Text safe inside a // comment: one line, no control bytes.
-std::string commentSafe(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    unsigned char u = static_cast<unsigned char>(c);
-    out += (u < 0x20 || u == 0x7f) ? ' ' : c;
-  }
-  return out;
-}
 
 std::string decl(int width, bool isSigned, bool scalar) {
   std::string s = isSigned ? "signed " : "";

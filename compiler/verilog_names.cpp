@@ -221,4 +221,13 @@ VerilogNames assignVerilogNames(const Program& p, const SourceManager& sm, std::
   return names;
 }
 
+std::string commentSafe(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    unsigned char u = static_cast<unsigned char>(c);
+    out += (u < 0x20 || u == 0x7f) ? ' ' : c;
+  }
+  return out;
+}
+
 }  // namespace gapps

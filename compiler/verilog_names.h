@@ -34,6 +34,10 @@ std::string legalizeIdentifier(const std::string& symbol);
 // nullptr otherwise.
 const char* keywordStandard(const std::string& id);
 
+// Text safe inside a `//` comment: one line, every control byte a space. Used by
+// the backend and the test bench writer (sim/testbench.cpp).
+std::string commentSafe(const std::string& s);
+
 // Why `id` is reserved for a port or wire the backend generates, or nullptr.
 // `isField`: a field name is also reserved where it would complete a generated
 // pair wire name (`cond`: p<k>_cond).

@@ -15,6 +15,7 @@
 #include "eval.h"
 #include "vectors.h"
 #include "verilog.h"
+#include "verilog_names.h"
 
 namespace gapps::sim {
 
@@ -39,13 +40,6 @@ std::string vlogString(const std::string& s) {
     }
   }
   return out + "\"";
-}
-
-// Text safe inside a // comment.
-std::string commentSafe(const std::string& s) {
-  std::string out;
-  for (char c : s) out += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? ' ' : c;
-  return out;
 }
 
 // Text inside a $display format string: % and the string escapes doubled.
