@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "compile.h"
+#include "cli_parse.h"
 
 namespace {
 
@@ -44,14 +45,7 @@ int main(int argc, char** argv) {
   int runs = 5;
   app.add_option("FILE", file, "the .gapps program")->required()->check(CLI::ExistingFile);
   app.add_option("--runs", runs, "number of timed runs")->check(CLI::Range(1, 100));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (auto rc = gapps::parseCommandLine(app, argc, argv)) return *rc;
   std::ifstream in(file, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();

@@ -60,6 +60,7 @@
 #include "vectors.h"
 #include "verilog.h"
 #include "verilog_names.h"
+#include "cli_parse.h"
 
 namespace gapps::sim {
 
@@ -557,14 +558,7 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
   app.add_flag("--no-progress", o.noProgress, "no progress lines on stderr");
   app.add_option("--threads", o.threads, "threads computing vectors and expected values (default 1)")
       ->check(CLI::Range(1, 64));
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (auto rc = parseCommandLine(app, argc, argv)) return *rc;
   CompileOptions co;
   co.reduce.maxDepth = o.maxDepth;
   co.reduce.maxPairs = o.maxPairs;

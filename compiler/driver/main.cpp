@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.h"
+#include "../cli_parse.h"
 
 int main(int argc, char** argv) {
   using namespace gapps::driver;
@@ -18,17 +19,6 @@ int main(int argc, char** argv) {
   registerTestbench(app, exitCode);
   registerSynth(app, exitCode);
   registerEquiv(app, exitCode);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (auto rc = gapps::parseCommandLine(app, argc, argv)) return *rc;
   return exitCode;
 }

@@ -9,6 +9,7 @@
 
 #include "gen.h"
 #include "output.h"
+#include "cli_parse.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"gapps-gen: writes a random or benchmark Gapps program, deterministic per seed"};
@@ -23,14 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--kind", kindText, "random, bench-rules, bench-deep or bench-wide")
       ->check(CLI::IsMember({"random", "bench-rules", "bench-deep", "bench-wide"}));
   app.add_option("-o,--output", out, "write the program to FILE (atomically) instead of stdout");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    app.exit(e);
-    return 2;
-  }
+  if (auto rc = gapps::parseCommandLine(app, argc, argv)) return *rc;
   gapps::gen::Options o;
   o.seed = seed;
   o.size = size;
