@@ -385,10 +385,10 @@ private:
   }
 
   Pairs evalDo(const Term* g, Env env) {
+    const size_t f = static_cast<size_t>(g->kids[1]->ival);
     const Term** act = actArena_.alloc(mod_.fields.size());
     std::fill(act, act + mod_.fields.size(), nullptr);
-    act[static_cast<size_t>(g->kids[1]->ival)] = g->kids[2];
-    const size_t f = static_cast<size_t>(g->kids[1]->ival);
+    act[f] = g->kids[2];
     return {RawPair{env, trueNode_, act, origin(g->loc), f < 64 ? uint64_t{1} << f : 0}};
   }
 
