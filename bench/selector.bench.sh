@@ -9,7 +9,7 @@
 #  3. Each rules/ example's core beside its selector alone (same pairs, same
 #     action bits), both targets; and, generic only, where the rest of the core
 #     comes from: the core with its selector cut off (the "front": the logic of
-#     the pair wires p<k>_cond, p<k>_<field>), the front with every expression
+#     the pair wires p<k>_<goal>_cond, p<k>_<goal>_<field>), the front with every expression
 #     wire t<N> cut (each node synthesized alone, for cells by operation), and
 #     yosys's `synth -flatten` spelled out pass by pass with and without
 #     opt_share (the one pass that, in the data so far, moved logic across the

@@ -232,18 +232,25 @@ class Netlist:
         return seen
 
 
-def pair_ports(net):
-    """Output ports p<k>_cond / p<k>_<field> of a front netlist: {k: {"cond": bits, "act": bits}}."""
+def pair_ports(net, conds):
+    """Output ports p<k>_<goal>_cond / p<k>_<goal>_<field> of a front netlist (`conds`: the
+    condition wires' names): {k: {"cond": bits, "act": bits}}."""
     pairs = {}
     for name, p in net.ports.items():
         m = re.fullmatch(r"p(\d+)_(.+)", name)
         if m and p["direction"] == "output":
             e = pairs.setdefault(int(m.group(1)), {"cond": [], "act": []})
-            e["cond" if m.group(2) == "cond" else "act"] += p["bits"]
+            e["cond" if name in conds else "act"] += p["bits"]
     return pairs
 
 
-def verilog_wires(text):
+def cond_wires(text):
+    """The pair condition wires of an emitted core: each the first wire after its
+    `// pair k:` comment (a field wire's name can end in _cond too)."""
+    return set(re.findall(r"^\s*// pair \d+:.*\n\s*wire (p\d+_\w+) =", text, re.M))
+
+
+def verilog_wires(text, conds):
     """From the emitted core: the op of each expression wire t<N> (its comment), the
     expression wire each pair wire reads (None for a literal), and the literal pair fields."""
     op, alias, literal = {}, {}, 0
@@ -256,7 +263,7 @@ def verilog_wires(text):
         else:
             t = re.search(r"\b(t\d+(?:_\w+)?)\b", rhs)
             alias[name] = t.group(1) if t else None
-            if not t and not name.endswith("_cond") and re.fullmatch(r"\(?-?\d+'[bd]\d+\)?", rhs.strip()):
+            if not t and name not in conds and re.fullmatch(r"\(?-?\d+'[bd]\d+\)?", rhs.strip()):
                 literal += 1
     return op, alias, literal
 
@@ -313,7 +320,9 @@ def attribution(data, name, core_name):
     if not (os.path.exists(fpath) and os.path.exists(npath) and os.path.exists(vpath)):
         return None
     with open(vpath) as f:
-        op, alias, literal = verilog_wires(f.read())
+        text = f.read()
+    conds = cond_wires(text)
+    op, alias, literal = verilog_wires(text, conds)
     # Whether the example's source has a merger function that adds (the source named
     # in the emitted file's header, when it is still there).
     merge_plus = False
@@ -323,7 +332,7 @@ def attribution(data, name, core_name):
         with open(m.group(1)) as f:
             merge_plus = re.search(r"\(defmerge\s+\S+\s+\([^)]*\)\s+\(\+", f.read()) is not None
     front = Netlist(fpath, core_name)
-    pairs = pair_ports(front)
+    pairs = pair_ports(front, conds)
     cbits = [b for e in pairs.values() for b in e["cond"]]
     abits = [b for e in pairs.values() for b in e["act"]]
     cc, ca = front.cone(cbits), front.cone(abits)
@@ -331,12 +340,12 @@ def attribution(data, name, core_name):
     a = {"cells": len(front.cells), "depth": front.depth(), "ltp": read_ltp(os.path.join(data, f"ex_{name}_front_ltp.txt")),
          "cond_only": len(cc - ca), "act_only": len(ca - cc), "both": len(cc & ca),
          "cond_at": max((c for c, _ in arr), default=0), "act_at": max((d for _, d in arr), default=0),
-         "arr": arr, "literal": literal, "fields": sum(1 for k in alias if not k.endswith("_cond")),
-         "const_true": [k for k in alias if k.endswith("_cond") and alias[k] is None],
+         "arr": arr, "literal": literal, "fields": sum(1 for k in alias if k not in conds),
+         "const_true": [k for k in alias if k in conds and alias[k] is None],
          "model": (chain_depth(arr), tree_depth(arr)) if arr else (None, None),
          "act_ops": {}, "merge_plus": merge_plus}
     for k, t in alias.items():
-        if t is not None and not k.endswith("_cond") and t in op:
+        if t is not None and k not in conds and t in op:
             a["act_ops"][op[t]] = a["act_ops"].get(op[t], 0) + 1
     # Cells by operation: with every t<N> cut, a cell belongs to the node whose output
     # (the t<N> port, or the pair wire that took over the driver of an aliased t<N>) it feeds.
@@ -453,7 +462,7 @@ def where_the_rest_comes_from(data, cores):
     if not att:
         return []
     out = ["", "### Where the rest of a core comes from (generic)", ""]
-    out.append("The selector's inputs are the pair wires `p<k>_cond` and `p<k>_<field>`; everything in front of "
+    out.append("The selector's inputs are the pair wires `p<k>_<goal>_cond` and `p<k>_<goal>_<field>`; everything in front of "
                "them (the \"front\") is the program's own logic: comparators, arithmetic, merger functions, prio "
                "guards. `selector.bench.sh` cuts the emitted core there (the pair wires made outputs, every cell "
                "outside their input cone deleted, then the same `synth -flatten`), and counts levels on the "
@@ -550,7 +559,7 @@ def outliers(att, cores, moved):
                       f"{c1} with it. {sums} of the {acts} action wires that are not literals are sums or "
                       f"differences" + (" (the example's merger functions, `defmerge` of `+` in its source, are "
                                          "inlined into the actions as adders)" if merge else "") +
-                      f", so the two data inputs of a first-level tree mux, `sel_<a>_<b>_d = p<a>_cond ? ... : ...`, "
+                      f", so the two data inputs of a first-level tree mux, `sel_<a>_<b>_d = p<a>_<goal>_cond ? ... : ...`, "
                       f"can be two adders with an operand in common, and opt_share makes one adder of the two "
                       f"behind a mux on their other operands. That "
                       f"saves {c1 - c0 if c1 > c0 else c0 - c1} cells and puts the pair condition (arriving at level "
@@ -580,7 +589,7 @@ def outliers(att, cores, moved):
                  f"costs {cl - a['cells']} cells and the tree {cg - a['cells']}. ")
             if a["fields"] and a["literal"] == a["fields"]:
                 t += (f"{a['literal']} of the {a['fields']} pair fields are literals"
-                      + (f", and the condition of pair {', '.join(k[1:-5] for k in a['const_true'])} is the "
+                      + (f", and the condition of pair {', '.join(k[1:k.index('_')] for k in a['const_true'])} is the "
                          f"constant 1 (so sel_any is 1 and no pair after it matters)" if a["const_true"] else "")
                       + ". With a constant on one data input, a chain mux `c ? k : rest` folds into one AND or OR "
                         "of its condition per bit, which abc then treats as plain boolean logic; the tree keeps its "

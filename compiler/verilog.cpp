@@ -29,12 +29,15 @@
 // input no pair reads) go to one sink wire `unused_bits`, Verilator's documented
 // idiom, so that -Wall reports no UNUSED and nothing is hidden.
 //
-// Each pair k becomes p<k>_cond and p<k>_<field> (the stored, encoded action;
-// unspecified fields the default), with a comment giving the goal and the source
-// location. The selector is generated per program rather than instantiated from
-// hdl/ (same structures as hdl/gapps_sel_*.v): one named wire per node, named by
-// the pairs it covers, which keeps the file self-contained, avoids a module name
-// shared between two emitted designs, and keeps Verilator away from UNOPTFLAT.
+// Each pair k becomes p<k>_<goal>_cond and p<k>_<goal>_<field> (the stored,
+// encoded action; unspecified fields the default), <goal> the kind and functor of
+// the goal its rule reduced (`p1_ach_facing_cond`; pairWireStem in
+// verilog_names.h), with a comment giving the whole goal and the source locations
+// of the form that made the pair and of its rule. The selector is generated per
+// program rather than instantiated from hdl/ (same structures as
+// hdl/gapps_sel_*.v): one named wire per node, named by the pairs it covers,
+// which keeps the file self-contained, avoids a module name shared between two
+// emitted designs, and keeps Verilator away from UNOPTFLAT.
 // One difference from hdl/: `log` with at most 3 pairs is the chain (see selector()).
 // Cost: O(nodes + pairs x fields) time and output.
 #include "verilog.h"
@@ -431,13 +434,13 @@ private:
         }
     }
     // Pairs.
-    body += "\n    // ---- pairs, in priority order: p<k>_cond, and each field's stored value\n";
+    body += "\n    // ---- pairs, in priority order: p<k>_<goal>_cond, and each field's stored value\n";
     for (size_t k = 0; k < p_.pairs.size(); ++k) {
       const Pair& pr = p_.pairs[k];
       std::string where = "at " + sm_.format(pr.origin.formLoc);
       if (pr.origin.ruleLoc.valid()) where += ", rule at " + sm_.format(pr.origin.ruleLoc);
       body += fmt::format("    // pair {}: {} {}\n", k, commentSafe(pr.origin.goal), commentSafe(where));
-      body += fmt::format("    wire p{}_cond = {};\n", k, ref(pr.cond));
+      body += fmt::format("    wire {} = {};\n", condWire(k), ref(pr.cond));
       for (size_t f = 0; f < nf; ++f) {
         const FieldDecl& fd = fields()[f];
         NodeId a = pr.action[f];
@@ -462,9 +465,9 @@ private:
             note = fmt::format("wraps: [{}, {}] stored modulo 2^{} into {}", toString(t.lo), toString(t.hi),
                                w, fd.type.str());
         }
-        std::string line = fmt::format("    wire {}p{}_{} = {};", decl(w, fd.type.kind == VType::Int && fd.type.isSigned,
+        std::string line = fmt::format("    wire {}{} = {};", decl(w, fd.type.kind == VType::Int && fd.type.isSigned,
                                                                        fd.type.kind == VType::Bool),
-                                       k, names_.fields[f], val);
+                                       actionWire(k, f), val);
         if (!note.empty()) line += "  // " + commentSafe(note);
         body += line + "\n";
       }
@@ -530,14 +533,28 @@ private:
     return w;
   }
 
+  // Pair k's wires: <stem>_cond and <stem>_<field>, the stem p<k>_<goal> naming
+  // the goal the pair came from (pairWireStem in verilog_names.h).
+  std::string condWire(size_t k) const { return names_.pairs[k] + "_cond"; }
+  std::string actionWire(size_t k, size_t f) const { return names_.pairs[k] + "_" + names_.fields[f]; }
+
   std::string pairData(size_t k) const {
-    if (fields().size() == 1) return fmt::format("p{}_{}", k, names_.fields[0]);
+    if (fields().size() == 1) return actionWire(k, 0);
     std::string s = "{";
-    for (size_t f = 0; f < fields().size(); ++f) s += fmt::format("{}p{}_{}", f ? ", " : "", k, names_.fields[f]);
+    for (size_t f = 0; f < fields().size(); ++f) s += (f ? ", " : "") + actionWire(k, f);
     return s + "}";
   }
 
   // ---- the selector ----------------------------------------------------------------
+  // `wire <decl><name> = sel ? a : b;`, the operands on lines of their own when the
+  // line would be long (the concatenated field wires of a pair).
+  static std::string muxWire(const std::string& decl, const std::string& name, const std::string& sel,
+                             const std::string& a, const std::string& b) {
+    std::string one = fmt::format("    wire {}{} = {} ? {} : {};\n", decl, name, sel, a, b);
+    if (one.size() <= 101) return one;
+    return fmt::format("    wire {}{} = {}\n        ? {}\n        : {};\n", decl, name, sel, a, b);
+  }
+
   std::string selector() {
     const size_t n = p_.pairs.size();
     const int w = dataWidth();
@@ -563,7 +580,7 @@ private:
             "    // tree there, N <= ceil(log2(2N)), in fewer iCE40 LUTs): 2:1 muxes from the last pair\n",
             n);
       s += fmt::format(
-          "    // to the first, sel_chain_i = p<i>_cond ? data_i : sel_chain_(i+1), the last falling\n"
+          "    // to the first, sel_chain_i = cond_i ? data_i : sel_chain_(i+1), the last falling\n"
           "    // back on the defaults. Data is the concatenation of a pair's field wires ({} bits).\n"
           "    // Depth: N = {} mux levels (never rebalanced by synthesis); size: N muxes of W bits\n"
           "    // plus an OR tree of N-1 gates for sel_any, N*W + N - 1 = {} cells.\n",
@@ -575,10 +592,10 @@ private:
         return s;
       }
       for (size_t i = n; i-- > 0;)
-        s += fmt::format("    wire {}sel_chain_{} = p{}_cond ? {} : {};\n", vec, i, i, pairData(i),
-                         i + 1 == n ? std::string("sel_dflt") : fmt::format("sel_chain_{}", i + 1));
+        s += muxWire(vec, fmt::format("sel_chain_{}", i), condWire(i), pairData(i),
+                     i + 1 == n ? std::string("sel_dflt") : fmt::format("sel_chain_{}", i + 1));
       s += "    wire sel_any = |{";
-      for (size_t i = 0; i < n; ++i) s += fmt::format("{}p{}_cond", i == 0 ? "" : i % 8 == 0 ? ",\n        " : ", ", i);
+      for (size_t i = 0; i < n; ++i) s += (i == 0 ? "" : i % 4 == 0 ? ",\n        " : ", ") + condWire(i);
       s += "};\n";
       s += fmt::format("    wire {}sel_out = sel_chain_0;\n", vec);
       return s;
@@ -604,7 +621,7 @@ private:
       return s;
     }
     auto vName = [&](size_t a, size_t b) {
-      return a == b ? fmt::format("p{}_cond", a) : fmt::format("sel_{}_{}_v", a, b);
+      return a == b ? condWire(a) : fmt::format("sel_{}_{}_v", a, b);
     };
     auto dName = [&](size_t a, size_t b) { return a == b ? pairData(a) : fmt::format("sel_{}_{}_d", a, b); };
     for (int l = 1; l <= levels; ++l) {
@@ -615,12 +632,11 @@ private:
         if (a + half > b) continue;  // no right child: passes through
         size_t lb = a + half - 1, ra = a + half;
         s += fmt::format("    wire sel_{}_{}_v = {} | {};\n", a, b, vName(a, lb), vName(ra, b));
-        s += fmt::format("    wire {}sel_{}_{}_d = {} ? {} : {};\n", vec, a, b, vName(a, lb), dName(a, lb),
-                         dName(ra, b));
+        s += muxWire(vec, fmt::format("sel_{}_{}_d", a, b), vName(a, lb), dName(a, lb), dName(ra, b));
       }
     }
     s += fmt::format("    wire sel_any = {};\n", vName(0, n - 1));
-    s += fmt::format("    wire {}sel_out = {} ? {} : sel_dflt;\n", vec, vName(0, n - 1), dName(0, n - 1));
+    s += muxWire(vec, "sel_out", vName(0, n - 1), dName(0, n - 1), "sel_dflt");
     return s;
   }
 
@@ -794,9 +810,9 @@ private:
       j["goal"] = pr.origin.goal;
       j["location"] = sm_.format(pr.origin.formLoc);
       j["rule_location"] = pr.origin.ruleLoc.valid() ? ojson(sm_.format(pr.origin.ruleLoc)) : ojson(nullptr);
-      j["cond_wire"] = fmt::format("p{}_cond", k);
+      j["cond_wire"] = condWire(k);
       ojson acts = ojson::array();
-      for (size_t f = 0; f < fields().size(); ++f) acts.push_back(fmt::format("p{}_{}", k, names_.fields[f]));
+      for (size_t f = 0; f < fields().size(); ++f) acts.push_back(actionWire(k, f));
       j["action_wires"] = acts;
       pairs.push_back(j);
     }

@@ -21,7 +21,24 @@ struct VerilogNames {
   std::string core;                 // module + "_core": the combinational core
   std::vector<std::string> inputs;  // per input, in declaration order
   std::vector<std::string> fields;  // per field, in declaration order
+  // Per pair k: the stem of its wires, p<k>_<goal> (pairWireStem); the condition
+  // is <stem>_cond, field f's action <stem>_<fields[f]>.
+  std::vector<std::string> pairs;
 };
+
+// The part of a pair's wire names that says which goal it came from, from the
+// goal text of its origin (Origin::goal): the kind and functor of an ach/maint
+// goal, `(ach (at door1) [5])` -> `ach_at`, `(maint not-crashed)` ->
+// `maint_not_crashed`; the conjuncts of a conjunctive head joined by `and`,
+// `(and (ach (have hammer)) (ach (have saw)))` -> `ach_have_and_ach_have`; `top`
+// for the top goal. Legalized, at most 40 characters, always starting with a
+// letter. Not unique: the p<k>_ in front of it makes the names unique.
+std::string pairGoalStem(const std::string& goalText);
+
+// p<k>_<pairGoalStem(goal)>. A Verilog name that no port can take (p<N>_ is
+// reserved) and no other pair's wire has (the digits after `p` end at the
+// first `_`, and the stem starts with a letter).
+std::string pairWireStem(size_t k, const std::string& goalText);
 
 // The Verilog spelling of one gapps symbol: letters, digits and `_` stay, `-`
 // and `.` become `_`, the other symbol characters become `_` plus a mnemonic
@@ -40,7 +57,7 @@ std::string commentSafe(const std::string& s);
 
 // Why `id` is reserved for a port or wire the backend generates, or nullptr.
 // `isField`: a field name is also reserved where it would complete a generated
-// pair wire name (`cond`: p<k>_cond).
+// pair wire name (`cond`: p<k>_<goal>_cond).
 const char* reservedFor(const std::string& id, bool isField);
 
 // Names every port of the program's circuit. Each problem (illegal, keyword,

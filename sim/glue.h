@@ -7,7 +7,7 @@
 //     mismatch;
 //   - glue.cpp, implementing model.h's Model over the Verilated wrapper, with
 //     the ModelInfo the harness checks, and main() calling harnessMain;
-//   - a Verilator configuration file making the core's p<k>_cond wires
+//   - a Verilator configuration file making the core's p<k>_<goal>_cond wires
 //     readable (public_flat_rd), which the harness reads to report the pair the
 //     circuit chose. Only those wires: making everything public would slow the
 //     model down.

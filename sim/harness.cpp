@@ -450,7 +450,7 @@ private:
     int c = m.firstTrueCondition();
     std::string chosen = c == -2   ? "the circuit's pair conditions are not visible"
                          : c == -1 ? "no pair condition is true in the circuit"
-                                   : fmt::format("the first true condition in the circuit is p{}_cond", c);
+                                   : fmt::format("the first true condition in the circuit is {}", info_.condWires[c]);
     if (c >= 0 && static_cast<size_t>(c) < circuitPair_.size())
       chosen += fmt::format(" (pair {} before -O)", circuitPair_[static_cast<size_t>(c)]);
     out += fmt::format("            {}{}\n", chosen, reset ? "" : actionsMatching(act));

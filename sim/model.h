@@ -39,6 +39,7 @@ struct ModelInfo {
   int fieldCount;
   const PortInfo* fields;      // the field outputs; `error` follows them in readOutputs
   int pairCount;
+  const char* const* condWires;  // per pair: its condition wire in the core, p<k>_<goal>_cond
 };
 
 class Model {
@@ -50,7 +51,7 @@ public:
   virtual void eval() = 0;
   // out[f]: field f's bits (f < fieldCount); out[fieldCount]: error.
   virtual void readOutputs(uint64_t* out) = 0;
-  // The first pair whose p<k>_cond wire is 1 in the combinational core for the
+  // The first pair whose condition wire (condWires) is 1 in the combinational core for the
   // current inputs, -1 if none, -2 when the wires are not visible (a given
   // Verilog file without them). Only for diagnostics: O(pairs).
   virtual int firstTrueCondition() = 0;

@@ -179,7 +179,7 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
   s += "// `N vectors, M mismatches`, then PASS or FAIL. With Icarus Verilog, in this directory:\n";
   s += fmt::format("//   iverilog -g2005 -o {} {} {}.v && vvp {}\n", t.module, t.tbFile, names.module, t.module);
   s += "// +vectors=FILE reads another vector file; -DGAPPS_TB_NO_PROBE drops the references to\n";
-  s += "// dut.core.p<k>_cond (used to report the pair the circuit chose), e.g. for a netlist.\n";
+  s += "// dut.core.p<k>_<goal>_cond (used to report the pair the circuit chose), e.g. for a netlist.\n";
   s += "`timescale 1ns / 1ps\n`default_nettype none\n\n";
   s += fmt::format("module {};\n", t.module);
   s += fmt::format("    localparam {} = {};\n", ROWS, t.rows);
@@ -222,8 +222,8 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
     s += "    // The pair conditions inside the design: the first true one is the pair it chose.\n";
     s += fmt::format("    wire [{}:0] {} = {{", np - 1, conds);
     for (size_t k = np; k-- > 0;)
-      s += fmt::format("{}{}.core.p{}_cond{}", (np - 1 - k) % 4 == 0 && k + 1 != np ? "\n        " : "", dut, k,
-                       k ? ", " : "");
+      s += fmt::format("{}{}.core.{}_cond{}", (np - 1 - k) % 4 == 0 && k + 1 != np ? "\n        " : "", dut,
+                       names.pairs[k], k ? ", " : "");
     s += "};\n";
     s += fmt::format("    function integer {};\n        input [{}:0] c;\n        integer k;\n", firstTrue, np - 1);
     s += fmt::format("        begin\n            {} = -1;\n", firstTrue);

@@ -11,7 +11,7 @@
 // synchronous reset), and just after it they hold this row's. It prints the
 // first mismatches in full, then `N vectors, M mismatches` and PASS or FAIL, and
 // calls $finish. `+vectors=FILE` names another vector file; defining
-// GAPPS_TB_NO_PROBE leaves out the hierarchical references to dut.core.p<k>_cond
+// GAPPS_TB_NO_PROBE leaves out the hierarchical references to dut.core.p<k>_<goal>_cond
 // (which report the pair the circuit chose) for a netlist without them.
 #pragma once
 

@@ -62,21 +62,24 @@ rc=0
 expect_clean "$tmp/nav_clean.log" 20000 1
 
 # Pairs 0 and 1 of navigation turn opposite ways: swap their condition wires.
-c0=$(sed -n 's/^ *wire p0_cond = \(.*\);.*/\1/p' "$navv")
-c1=$(sed -n 's/^ *wire p1_cond = \(.*\);.*/\1/p' "$navv")
-if [ -n "$c0" ] && [ -n "$c1" ] && [ "$c0" != "$c1" ]; then
-  corrupt nav_swap "$navv" "s/^\( *wire p0_cond = \).*;/\1$c1;/; s/^\( *wire p1_cond = \).*;/\1$c0;/" &&
-    expect_caught nav_swap "$nav" "the first true condition in the circuit is p0_cond; the outputs are the action of pair 0"
+# The condition wires are p<k>_<goal>_cond, named after the goal (verilog.cpp):
+# the report names the wire.
+c0=$(sed -n 's/^ *wire p0_[A-Za-z0-9_]*_cond = \(.*\);.*/\1/p' "$navv")
+c1=$(sed -n 's/^ *wire p1_[A-Za-z0-9_]*_cond = \(.*\);.*/\1/p' "$navv")
+w0=$(sed -n 's/^ *wire \(p0_[A-Za-z0-9_]*_cond\) = .*/\1/p' "$navv")
+if [ -n "$c0" ] && [ -n "$c1" ] && [ "$c0" != "$c1" ] && [ "$w0" = p0_ach_facing_cond ]; then
+  corrupt nav_swap "$navv" "s/^\( *wire p0_[A-Za-z0-9_]*_cond = \).*;/\1$c1;/; s/^\( *wire p1_[A-Za-z0-9_]*_cond = \).*;/\1$c0;/" &&
+    expect_caught nav_swap "$nav" "the first true condition in the circuit is p0_ach_facing_cond; the outputs are the action of pair 0"
 else
   fail "nav_swap: cannot find the condition wires of pairs 0 and 1"
 fi
 
 # diff_drive, log selector: invert the select of the first tree node (pairs 0..1).
-corrupt dd_tree "$tmp/dd_log/diff_drive.v" "0,/_d = p0_cond ?/s//_d = !p0_cond ?/" &&
+corrupt dd_tree "$tmp/dd_log/diff_drive.v" "0,/_d = \(p0_[A-Za-z0-9_]*_cond\)/s//_d = !\1/" &&
   expect_caught dd_tree "$dd" "after the clock edge"
 
 # diff_drive, linear selector: chain node 5 skips pair 6 ("arrived").
-corrupt dd_chain "$tmp/dd_linear/diff_drive.v" "s/\(sel_chain_5 = p5_cond ? .*\) : sel_chain_6;/\1 : sel_chain_7;/" &&
+corrupt dd_chain "$tmp/dd_linear/diff_drive.v" "/sel_chain_5 = /,/;/s/: sel_chain_6;/: sel_chain_7;/" &&
   expect_caught dd_chain "$dd" "speech=\"arrived\""
 
 # A wrong reset value: only reset cycles mismatch.

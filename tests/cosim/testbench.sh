@@ -37,12 +37,13 @@ done
 # The bench can fail: diff_drive with pairs 0 and 1 (different wheel speeds) swapped.
 dir="$tmp/diff_drive-log"
 v="$dir/diff_drive.v"
-c0=$(sed -n 's/^ *wire p0_cond = \(.*\);.*/\1/p' "$v")
-c1=$(sed -n 's/^ *wire p1_cond = \(.*\);.*/\1/p' "$v")
+# The condition wires are p<k>_<goal>_cond (verilog.cpp).
+c0=$(sed -n 's/^ *wire p0_[A-Za-z0-9_]*_cond = \(.*\);.*/\1/p' "$v")
+c1=$(sed -n 's/^ *wire p1_[A-Za-z0-9_]*_cond = \(.*\);.*/\1/p' "$v")
 if [ -z "$c0" ] || [ -z "$c1" ] || [ "$c0" = "$c1" ]; then
   fail "cannot find the condition wires of pairs 0 and 1 in $v"
 else
-  sed -i "s/^\( *wire p0_cond = \).*;/\1$c1;/; s/^\( *wire p1_cond = \).*;/\1$c0;/" "$v"
+  sed -i "s/^\( *wire p0_[A-Za-z0-9_]*_cond = \).*;/\1$c1;/; s/^\( *wire p1_[A-Za-z0-9_]*_cond = \).*;/\1$c0;/" "$v"
   run_tb "$dir" diff_drive || true
   if ! grep -qx "FAIL" "$dir/run.log" || ! grep -qE "^$n vectors, [1-9][0-9]* mismatches$" "$dir/run.log"; then
     fail "the test bench passed a corrupted design:"

@@ -41,12 +41,22 @@ f0=$FAILS
 LIN=$TMP/dd/linear/diff_drive.v
 LOG=$TMP/dd/log/diff_drive.v
 mkdir -p "$TMP/broken"
-# swap the right-hand sides of `p0_<field> = ...;` and `p1_<field> = ...;` (not the conditions)
+# swap the right-hand sides of pair 0's and pair 1's action wires (not the
+# conditions): pair k's wires are <stem>_cond and <stem>_<field>, the stem
+# p<k>_<goal> (verilog.cpp); the first pass reads the stems and the values.
 awk '
-  FNR == NR { if (match($0, / p[01]_[A-Za-z0-9_]+ = /)) v[substr($0, RSTART + 1, RLENGTH - 4)] = substr($0, RSTART + RLENGTH); next }
+  FNR == NR {
+    if (match($0, /wire p[01]_[A-Za-z0-9_]+_cond = /)) { n = substr($0, RSTART + 5, RLENGTH - 8); stem[substr(n, 1, 2)] = substr(n, 1, length(n) - 5) }
+    if (match($0, / p[01]_[A-Za-z0-9_]+ = /)) v[substr($0, RSTART + 1, RLENGTH - 4)] = substr($0, RSTART + RLENGTH)
+    next
+  }
   match($0, / p[01]_[A-Za-z0-9_]+ = /) {
-    k = substr($0, RSTART + 1, RLENGTH - 4)
-    if (k !~ /_cond$/) { o = k; if (!sub(/^p0_/, "p1_", o)) sub(/^p1_/, "p0_", o); if (o in v) $0 = substr($0, 1, RSTART + RLENGTH - 1) v[o] }
+    k = substr($0, RSTART + 1, RLENGTH - 4); o = ""
+    if (k !~ /_cond$/) {
+      if (index(k, stem["p0"] "_") == 1) o = stem["p1"] substr(k, length(stem["p0"]) + 1)
+      else if (index(k, stem["p1"] "_") == 1) o = stem["p0"] substr(k, length(stem["p1"]) + 1)
+      if (o in v) $0 = substr($0, 1, RSTART + RLENGTH - 1) v[o]
+    }
   }
   { print }' "$LOG" "$LOG" >"$TMP/broken/diff_drive.v"
 cp "$TMP/dd/log/diff_drive.json" "$TMP/broken/"

@@ -154,7 +154,13 @@ TEST(ModelSources, WrapperConnectsEveryPortByName) {
   EXPECT_NE(s.config.find("-module \"sim_test_core\" -var \"p*_cond\""), std::string::npos);
   EXPECT_NE(s.glue.find("dut_.in1 = static_cast<CData>(raw[1]);"), std::string::npos);
   EXPECT_NE(s.glue.find("{\"speed\", 8, true}"), std::string::npos);
-  EXPECT_NE(s.glue.find(std::to_string(c->program->pairs.size()) + "};"), std::string::npos);
+  EXPECT_NE(s.glue.find(", kFields, " + std::to_string(c->program->pairs.size()) + ", kCondWires};"),
+            std::string::npos)
+      << s.glue;
+  // The harness finds the pair condition wires by their names, p<k>_<goal>_cond.
+  EXPECT_NE(s.glue.find("const char* const kCondWires[] = {\n    \"p0_top_cond\",\n    \"p1_top_cond\",\n"),
+            std::string::npos)
+      << s.glue;
 }
 
 TEST(Testbench, GoldenRowsAreTheEvaluatorsResults) {
@@ -225,7 +231,7 @@ TEST(Testbench, GoldenRowsAreTheEvaluatorsResults) {
   }
   EXPECT_EQ(vectors, 600u);
   EXPECT_GT(errors, 0u);  // go false and delete <= 2: no pair applies
-  EXPECT_NE(tb.tb.find("dut.core.p0_cond"), std::string::npos);
+  EXPECT_NE(tb.tb.find("dut.core.p0_top_cond"), std::string::npos);
   EXPECT_NE(tb.tb.find("`ifndef GAPPS_TB_NO_PROBE"), std::string::npos);
 }
 

@@ -104,27 +104,27 @@ module navigation_core (
     wire t33 = stan_dist <= 12'd5;  // (<= stan_dist 5)
     wire t34 = t28 & t33;  // (and t28 t33)
 
-    // ---- pairs, in priority order: p<k>_cond, and each field's stored value
+    // ---- pairs, in priority order: p<k>_<goal>_cond, and each field's stored value
     // pair 0: (ach (facing (office-of stan)) [10]) at rules/navigation.gapps:67:7, rule at rules/navigation.gapps:65:1
-    wire p0_cond = t23;
-    wire signed [15:0] p0_left_wheel_velocity = 16'd80;
-    wire signed [15:0] p0_right_wheel_velocity = (-16'd80);
-    wire [0:0] p0_speech = 1'd0;  // unspecified: the default
+    wire p0_ach_facing_cond = t23;
+    wire signed [15:0] p0_ach_facing_left_wheel_velocity = 16'd80;
+    wire signed [15:0] p0_ach_facing_right_wheel_velocity = (-16'd80);
+    wire [0:0] p0_ach_facing_speech = 1'd0;  // unspecified: the default
     // pair 1: (ach (facing (office-of stan)) [10]) at rules/navigation.gapps:69:7, rule at rules/navigation.gapps:65:1
-    wire p1_cond = t27;
-    wire signed [15:0] p1_left_wheel_velocity = (-16'd80);
-    wire signed [15:0] p1_right_wheel_velocity = 16'd80;
-    wire [0:0] p1_speech = 1'd0;  // unspecified: the default
+    wire p1_ach_facing_cond = t27;
+    wire signed [15:0] p1_ach_facing_left_wheel_velocity = (-16'd80);
+    wire signed [15:0] p1_ach_facing_right_wheel_velocity = 16'd80;
+    wire [0:0] p1_ach_facing_speech = 1'd0;  // unspecified: the default
     // pair 2: (ach (moved-toward (office-of stan)) [5]) at rules/navigation.gapps:75:7, rule at rules/navigation.gapps:73:1
-    wire p2_cond = t29;
-    wire signed [15:0] p2_left_wheel_velocity = {8'b0, t32};
-    wire signed [15:0] p2_right_wheel_velocity = {8'b0, t32};
-    wire [0:0] p2_speech = 1'd0;  // unspecified: the default
+    wire p2_ach_moved_toward_cond = t29;
+    wire signed [15:0] p2_ach_moved_toward_left_wheel_velocity = {8'b0, t32};
+    wire signed [15:0] p2_ach_moved_toward_right_wheel_velocity = {8'b0, t32};
+    wire [0:0] p2_ach_moved_toward_speech = 1'd0;  // unspecified: the default
     // pair 3: (ach (moved-toward (office-of stan)) [5]) at rules/navigation.gapps:77:7, rule at rules/navigation.gapps:73:1
-    wire p3_cond = t34;
-    wire signed [15:0] p3_left_wheel_velocity = 16'd0;
-    wire signed [15:0] p3_right_wheel_velocity = 16'd0;
-    wire [0:0] p3_speech = 1'd1;  // "arrived"
+    wire p3_ach_moved_toward_cond = t34;
+    wire signed [15:0] p3_ach_moved_toward_left_wheel_velocity = 16'd0;
+    wire signed [15:0] p3_ach_moved_toward_right_wheel_velocity = 16'd0;
+    wire [0:0] p3_ach_moved_toward_speech = 1'd1;  // "arrived"
 
     // ---- selector `log`, generated: a balanced tree of first-valid nodes over the N = 4
     // pairs, (v, d) = (v1 | v2, v1 ? d1 : d2), the left (earlier) pair winning. The operator
@@ -135,10 +135,14 @@ module navigation_core (
     // N*W + N - 1 = 135 cells, as many as the chain.
     localparam [32:0] sel_dflt = {16'd0, 16'd0, 1'd0};
     // level 1
-    wire sel_0_1_v = p0_cond | p1_cond;
-    wire [32:0] sel_0_1_d = p0_cond ? {p0_left_wheel_velocity, p0_right_wheel_velocity, p0_speech} : {p1_left_wheel_velocity, p1_right_wheel_velocity, p1_speech};
-    wire sel_2_3_v = p2_cond | p3_cond;
-    wire [32:0] sel_2_3_d = p2_cond ? {p2_left_wheel_velocity, p2_right_wheel_velocity, p2_speech} : {p3_left_wheel_velocity, p3_right_wheel_velocity, p3_speech};
+    wire sel_0_1_v = p0_ach_facing_cond | p1_ach_facing_cond;
+    wire [32:0] sel_0_1_d = p0_ach_facing_cond
+        ? {p0_ach_facing_left_wheel_velocity, p0_ach_facing_right_wheel_velocity, p0_ach_facing_speech}
+        : {p1_ach_facing_left_wheel_velocity, p1_ach_facing_right_wheel_velocity, p1_ach_facing_speech};
+    wire sel_2_3_v = p2_ach_moved_toward_cond | p3_ach_moved_toward_cond;
+    wire [32:0] sel_2_3_d = p2_ach_moved_toward_cond
+        ? {p2_ach_moved_toward_left_wheel_velocity, p2_ach_moved_toward_right_wheel_velocity, p2_ach_moved_toward_speech}
+        : {p3_ach_moved_toward_left_wheel_velocity, p3_ach_moved_toward_right_wheel_velocity, p3_ach_moved_toward_speech};
     // level 2
     wire sel_0_3_v = sel_0_1_v | sel_2_3_v;
     wire [32:0] sel_0_3_d = sel_0_1_v ? sel_0_1_d : sel_2_3_d;

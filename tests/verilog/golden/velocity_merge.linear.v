@@ -133,40 +133,41 @@ module velocity_merge_core (
     wire t74 = 13'd128 <= t6;  // (<= 128 t6)
     wire t75 = (t35 & t48) & (t61 & t74);  // (and t35 t48 t61 t74)
 
-    // ---- pairs, in priority order: p<k>_cond, and each field's stored value
+    // ---- pairs, in priority order: p<k>_<goal>_cond, and each field's stored value
     // pair 0: top-goal at rules/velocity_merge.gapps:81:3
-    wire p0_cond = t8;
-    wire signed [15:0] p0_vx = {{5{t26[10]}}, t26};
-    wire signed [15:0] p0_vy = {{5{t34[10]}}, t34};
+    wire p0_top_cond = t8;
+    wire signed [15:0] p0_top_vx = {{5{t26[10]}}, t26};
+    wire signed [15:0] p0_top_vy = {{5{t34[10]}}, t34};
     // pair 1: top-goal at rules/velocity_merge.gapps:81:3
-    wire p1_cond = t36;
-    wire signed [15:0] p1_vx = {{6{t42[9]}}, t42};
-    wire signed [15:0] p1_vy = {{6{t47[9]}}, t47};
+    wire p1_top_cond = t36;
+    wire signed [15:0] p1_top_vx = {{6{t42[9]}}, t42};
+    wire signed [15:0] p1_top_vy = {{6{t47[9]}}, t47};
     // pair 2: top-goal at rules/velocity_merge.gapps:81:3
-    wire p2_cond = t49;
-    wire signed [15:0] p2_vx = {{6{t55[9]}}, t55};
-    wire signed [15:0] p2_vy = {{6{t60[9]}}, t60};
+    wire p2_top_cond = t49;
+    wire signed [15:0] p2_top_vx = {{6{t55[9]}}, t55};
+    wire signed [15:0] p2_top_vy = {{6{t60[9]}}, t60};
     // pair 3: top-goal at rules/velocity_merge.gapps:81:3
-    wire p3_cond = t62;
-    wire signed [15:0] p3_vx = {{6{t68[9]}}, t68};
-    wire signed [15:0] p3_vy = {{6{t73[9]}}, t73};
+    wire p3_top_cond = t62;
+    wire signed [15:0] p3_top_vx = {{6{t68[9]}}, t68};
+    wire signed [15:0] p3_top_vy = {{6{t73[9]}}, t73};
     // pair 4: top-goal at rules/velocity_merge.gapps:81:3
-    wire p4_cond = t75;
-    wire signed [15:0] p4_vx = {{6{t20[9]}}, t20};
-    wire signed [15:0] p4_vy = {{6{t29[9]}}, t29};
+    wire p4_top_cond = t75;
+    wire signed [15:0] p4_top_vx = {{6{t20[9]}}, t20};
+    wire signed [15:0] p4_top_vy = {{6{t29[9]}}, t29};
 
     // ---- selector `linear`, generated: a priority chain of 2:1 muxes from the last pair
-    // to the first, sel_chain_i = p<i>_cond ? data_i : sel_chain_(i+1), the last falling
+    // to the first, sel_chain_i = cond_i ? data_i : sel_chain_(i+1), the last falling
     // back on the defaults. Data is the concatenation of a pair's field wires (32 bits).
     // Depth: N = 5 mux levels (never rebalanced by synthesis); size: N muxes of W bits
     // plus an OR tree of N-1 gates for sel_any, N*W + N - 1 = 164 cells.
     localparam [31:0] sel_dflt = {16'd0, 16'd0};
-    wire [31:0] sel_chain_4 = p4_cond ? {p4_vx, p4_vy} : sel_dflt;
-    wire [31:0] sel_chain_3 = p3_cond ? {p3_vx, p3_vy} : sel_chain_4;
-    wire [31:0] sel_chain_2 = p2_cond ? {p2_vx, p2_vy} : sel_chain_3;
-    wire [31:0] sel_chain_1 = p1_cond ? {p1_vx, p1_vy} : sel_chain_2;
-    wire [31:0] sel_chain_0 = p0_cond ? {p0_vx, p0_vy} : sel_chain_1;
-    wire sel_any = |{p0_cond, p1_cond, p2_cond, p3_cond, p4_cond};
+    wire [31:0] sel_chain_4 = p4_top_cond ? {p4_top_vx, p4_top_vy} : sel_dflt;
+    wire [31:0] sel_chain_3 = p3_top_cond ? {p3_top_vx, p3_top_vy} : sel_chain_4;
+    wire [31:0] sel_chain_2 = p2_top_cond ? {p2_top_vx, p2_top_vy} : sel_chain_3;
+    wire [31:0] sel_chain_1 = p1_top_cond ? {p1_top_vx, p1_top_vy} : sel_chain_2;
+    wire [31:0] sel_chain_0 = p0_top_cond ? {p0_top_vx, p0_top_vy} : sel_chain_1;
+    wire sel_any = |{p0_top_cond, p1_top_cond, p2_top_cond, p3_top_cond,
+        p4_top_cond};
     wire [31:0] sel_out = sel_chain_0;
 
     // ---- outputs: slices of the selected vector; error when no pair applies
