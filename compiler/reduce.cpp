@@ -49,21 +49,31 @@ namespace gapps {
 
 namespace {
 
+// 32 bytes: a deep reduction makes one per pair per enclosing `if` and a wide
+// one per pair per cross product, millions at 100,000 pairs, and the first
+// touch of that memory (page faults, zeroing) was a large share of the run. So
+// the kinds' operands share storage: a Leaf's term, an And's (a, b), a Guard's
+// (dom, ndom).
 struct CondNode {
-  enum Kind { True, Leaf, And, Guard } kind = True;
+  enum Kind : uint8_t { True, Leaf, And, Guard } kind = True;
   bool ground = true;
-  bool product = false;       // And: made by a cross product
-  const Term* term = nullptr;  // Leaf
-  const CondNode* a = nullptr;
-  const CondNode* b = nullptr;
-  const CondNode* const* dom = nullptr;  // Guard: ¬(dom[0] ∨ .. ∨ dom[ndom-1])
-  size_t ndom = 0;
+  bool product = false;  // And: made by a cross product
   // A ground node's lowering, once made (kUnlowered before): [0] with droppable
   // guards dropped, [1] with every guard. Kept here rather than in a map: the
   // end of a deep reduction looks up every node of every pair's tree.
   mutable NodeId lowered[2] = {kUnlowered, kUnlowered};
+  union {
+    const Term* term = nullptr;            // Leaf
+    const CondNode* a;                     // And
+    const CondNode* const* dom;            // Guard: ¬(dom[0] ∨ .. ∨ dom[ndom-1])
+  };
+  union {
+    const CondNode* b = nullptr;  // And
+    size_t ndom;                  // Guard
+  };
   static constexpr NodeId kUnlowered = -2;
 };
+static_assert(sizeof(CondNode) <= 32, "CondNode: see the comment on its size");
 
 struct OriginRec {
   const Term* goal;  // nullptr: the top goal
@@ -220,13 +230,17 @@ private:
   const CondNode* conj(const CondNode* a, const CondNode* b, bool product) {
     if (a->kind == CondNode::True && !product) return b;
     if (b->kind == CondNode::True && !product) return a;
-    CondNode n;
-    n.kind = CondNode::And;
-    n.a = a;
-    n.b = b;
-    n.product = product;
-    n.ground = a->ground && b->ground;
-    return node(std::move(n));
+    return andNode(a, b, product);
+  }
+  // Built in place: the hottest allocation of a deep reduction (O(1)).
+  const CondNode* andNode(const CondNode* a, const CondNode* b, bool product) {
+    CondNode* n = new (nodes_.alloc(1)) CondNode;
+    n->kind = CondNode::And;
+    n->a = a;
+    n->b = b;
+    n->product = product;
+    n->ground = a->ground && b->ground;
+    return n;
   }
   const CondNode* guard(const std::vector<const CondNode*>& dom) {
     CondNode n;
@@ -247,13 +261,7 @@ private:
         const CondNode* a = subst(c->a, env);
         const CondNode* b = subst(c->b, env);
         if (a == c->a && b == c->b) return c;
-        CondNode n;
-    n.kind = CondNode::And;
-        n.a = a;
-        n.b = b;
-        n.product = c->product;
-        n.ground = a->ground && b->ground;
-        return node(std::move(n));
+        return andNode(a, b, c->product);
       }
       case CondNode::Guard: {
         std::vector<const CondNode*> d;
@@ -526,24 +534,33 @@ private:
     r.origin = orig;
     r.cond = conj(p.cond, q.cond, true);
     const size_t nf = mod_.fields.size();
-    const Term** act = actArena_.alloc(nf);
-    r.act = act;
     r.set = p.set | q.set;
     if (nf <= 64) {
       // By the masks of set fields: a copy of p's actions, q's where p has ⊥, and
       // the mergeability logic only on the fields both set (most cross products
       // set few fields on each side: O(fields) copy plus O(shared) work).
-      std::copy(p.act, p.act + nf, act);
+      // Built in a buffer and stored only if it differs from p's and q's arrays:
+      // a goal conjoined with one that sets no new field (or with one that sets
+      // them all) shares an array, and a wide conjunction's intermediate
+      // products were most of the reduction's memory.
+      const Term* buf[64];
+      std::copy(p.act, p.act + nf, buf);
       for (uint64_t m = q.set & ~p.set; m; m &= m - 1) {
         const size_t i = static_cast<size_t>(__builtin_ctzll(m));
-        act[i] = q.act[i];
+        buf[i] = q.act[i];
       }
       for (uint64_t m = q.set & p.set; m; m &= m - 1) {
         const size_t i = static_cast<size_t>(__builtin_ctzll(m));
-        if (!mergeField(i, p.act[i], q.act[i], orig, r, act[i])) return false;
+        if (!mergeField(i, p.act[i], q.act[i], orig, r, buf[i])) return false;
       }
+      // (Only a side that sets every field set can equal the result.)
+      const bool likeP = (r.set & ~p.set) == 0 && std::equal(buf, buf + nf, p.act);
+      const bool likeQ = !likeP && (r.set & ~q.set) == 0 && std::equal(buf, buf + nf, q.act);
+      r.act = likeP ? p.act : likeQ ? q.act : actArena_.copy(buf, nf);
       return true;
     }
+    const Term** act = actArena_.alloc(nf);
+    r.act = act;
     for (size_t i = 0; i < nf; ++i) {
       const Term* a = p.act[i];
       const Term* b = q.act[i];
@@ -565,6 +582,9 @@ private:
       const Term* test = nullptr;
       if (mg.body) {
         test = mergeBody(mg, a, b);
+      } else if (MergeSeen* seen = mergeSeen(i, a, b, r.env); seen->outcome != MergeSeen::Unknown) {
+        if (seen->outcome == MergeSeen::Never) return false;
+        // Same: mergeable, no run-time test
       } else {
         const Term* ra = terms_.resolve(a, r.env);
         const Term* rb = terms_.resolve(b, r.env);
@@ -576,7 +596,9 @@ private:
           NodeId nb = isBool ? lower_.lowerBool(rb) : lower_.lower(rb);
           if (na != kNoNode && nb != kNoNode && na == nb) {
             test = nullptr;  // identical: mergeable, no run-time test
+            *seen = {a, b, r.env, i, MergeSeen::Same};
           } else if (na != kNoNode && nb != kNoNode && prog_->dag.isConst(na) && prog_->dag.isConst(nb)) {
+            *seen = {a, b, r.env, i, MergeSeen::Never};
             return false;  // distinct constants: never mergeable
           } else {
             test = mk({eqSym_, ra, rb}, orig->formLoc);
@@ -599,10 +621,36 @@ private:
     return true;
   }
 
+  // The decided outcomes of the default mergeability test (equal values) by the
+  // operands' addresses: a cross product merges the same two action terms once
+  // per pair of pairs, and the test (resolve, two lowerings, each a hash lookup)
+  // was a large share of a wide conjunction. Exact: the test is a function of
+  // (field, a, b, env), and a repeat of it makes no node and no message (the
+  // lowerings are cached). Direct-mapped, O(1); a collision only recomputes.
+  struct MergeSeen {
+    enum Outcome : uint8_t { Unknown, Same, Never };
+    const Term* a = nullptr;
+    const Term* b = nullptr;
+    Env env = nullptr;
+    size_t field = 0;
+    Outcome outcome = Unknown;
+  };
+  static constexpr size_t kMergeSeen = 1024;
+  // The slot of (i, a, b, env): the entry if it holds them, else the slot reset.
+  MergeSeen* mergeSeen(size_t i, const Term* a, const Term* b, Env env) {
+    size_t h = reinterpret_cast<uintptr_t>(a) * 0x9e3779b97f4a7c15ULL;
+    h ^= reinterpret_cast<uintptr_t>(b) * 0xc2b2ae3d27d4eb4fULL;
+    h ^= reinterpret_cast<uintptr_t>(env) * 0x165667b19e3779f9ULL;
+    h ^= i * 0x27d4eb2f165667c5ULL;
+    MergeSeen& m = mergeSeen_[(h >> 40) % kMergeSeen];
+    if (m.a != a || m.b != b || m.env != env || m.field != i) m = MergeSeen{};
+    return &m;
+  }
+
   const Term* mergeBody(const MergeDef& d, const Term* a, const Term* b) {
     int base = terms_.freshVars(d.nvars);
     Env e = terms_.bind(terms_.bind(nullptr, base, a), base + 1, b);
-    const Term* r = terms_.resolve(terms_.instantiate(d.body, base), e);
+    const Term* r = terms_.instantiateResolved(d.body, base, e);
     checkGrowth(d.loc, "a merge");
     return r;
   }
@@ -624,7 +672,7 @@ private:
   // substituted into the body; only bindings of the caller's variables are kept
   // in the environment handed on (so binding chains stay short).
   Pairs applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env callerEnv) {
-    const Term* body = terms_.resolve(terms_.instantiate(r.body, base), e);
+    const Term* body = terms_.instantiateResolved(r.body, base, e);
     Env out = callerEnv;
     std::vector<std::pair<int, const Term*>> kept;
     for (Env b = e; b != callerEnv && b; b = b->parent)
@@ -693,11 +741,13 @@ private:
     if (rg->ground) {
       // Nothing outside can bind a variable made inside a ground goal's
       // reduction, so its pairs are closed over their own bindings and memoized.
+      // A pair without bindings is closed already (subst and resolve are the
+      // identity): nothing is copied. Deep chains of ground goals are all such,
+      // and a new action array per pair per level was O(pairs x depth) memory.
       for (RawPair& p : out) {
+        if (!p.env) continue;
         p.cond = subst(p.cond, p.env);
-        const Term** act = actArena_.alloc(mod_.fields.size());
-        for (size_t i = 0; i < mod_.fields.size(); ++i) act[i] = p.act[i] ? terms_.resolve(p.act[i], p.env) : nullptr;
-        p.act = act;
+        p.act = resolveActs(p.act, p.env);
         if (p.origin->goal && !p.origin->goal->ground) {
           p.origin = origins_.make(OriginRec{terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
         }
@@ -707,6 +757,28 @@ private:
       memo_.emplace(rg, out);
       for (RawPair& p : out) p.env = env;
     }
+    return out;
+  }
+
+  // The action array with every term resolved under env: act itself when no
+  // term changes (O(fields), no allocation), else a new array.
+  const Term* const* resolveActs(const Term* const* act, Env env) {
+    const size_t nf = mod_.fields.size();
+    size_t i = 0;
+    const Term* changed = nullptr;
+    for (; i < nf; ++i) {
+      if (!act[i]) continue;
+      const Term* r = terms_.resolve(act[i], env);
+      if (r != act[i]) {
+        changed = r;
+        break;
+      }
+    }
+    if (i == nf) return act;
+    const Term** out = actArena_.alloc(nf);
+    std::copy(act, act + i, out);
+    out[i] = changed;
+    for (++i; i < nf; ++i) out[i] = act[i] ? terms_.resolve(act[i], env) : nullptr;
     return out;
   }
 
@@ -720,14 +792,14 @@ private:
     }
     return lowerCondUncached(c, env, real);
   }
-  // Lowers the operands of the and-tree at c, left to right, into ops; an operand
+  // Lowers the operands of the and-tree at c, left to right, onto opsStack_; an operand
   // that is an And is opened unless it is ground and already lowered. Stops at
   // the first error or false operand: returns false with *stop set to it.
-  bool collectAnd(const CondNode* c, Env env, bool real, std::vector<NodeId>& ops, NodeId* stop) {
+  bool collectAnd(const CondNode* c, Env env, bool real, NodeId* stop) {
     bool r = real || c->product;
     for (const CondNode* k : {c->a, c->b}) {
       if (k->kind == CondNode::And && !(k->ground && k->lowered[r ? 1 : 0] != CondNode::kUnlowered)) {
-        if (!collectAnd(k, env, r, ops, stop)) return false;
+        if (!collectAnd(k, env, r, stop)) return false;
         continue;
       }
       NodeId n = lowerCond(k, env, r);
@@ -735,7 +807,7 @@ private:
         *stop = n;
         return false;
       }
-      ops.push_back(n);
+      opsStack_.push_back(n);
     }
     return true;
   }
@@ -749,9 +821,15 @@ private:
         // conjuncts costs O(k). (An mkAnd per And node re-flattens its right
         // operand, up to kFlatten operands, at every level: O(k x kFlatten) time
         // and as many DAG nodes per pair, which dominated deep reductions.)
-        std::vector<NodeId> ops;
+        // The operands go on opsStack_ above `at` (a nested lowering, of a
+        // guard's alternatives, works above them and pops its own): one vector
+        // of the exact size per condition rather than one grown operand by operand.
+        const size_t at = opsStack_.size();
         NodeId stop = kNoNode;
-        if (!collectAnd(c, env, real, ops, &stop)) return stop;
+        const bool ok = collectAnd(c, env, real, &stop);
+        std::vector<NodeId> ops(opsStack_.begin() + static_cast<ptrdiff_t>(at), opsStack_.end());
+        opsStack_.resize(at);
+        if (!ok) return stop;
         return dag.mkAnd(std::move(ops));
       }
       case CondNode::Guard: {
@@ -802,7 +880,10 @@ private:
     }
     if (vt.kind == VType::Int) {
       ValueType ft = f.type.valueType();
-      if (vt.lo < ft.lo || vt.hi > ft.hi)
+      // The message is a function of (r, field): a term shared by many pairs
+      // (a memoized goal's action, a cross product's copies) is formatted once,
+      // not once per pair only for the engine to drop the duplicate.
+      if ((vt.lo < ft.lo || vt.hi > ft.hi) && fitWarned_.insert({r, field}).second)
         diags_.warning(r->loc, fmt::format("the value '{}' in [{}, {}] does not fit field '{}' of type {}: it is "
                                            "stored modulo 2^{}",
                                            shortText(r), toString(vt.lo), toString(vt.hi), f.name, f.type.str(),
@@ -910,6 +991,9 @@ private:
   absl::flat_hash_map<const Term*, Pairs, TermHash, TermEq> memo_;
   int evalNesting_ = 0;
   absl::flat_hash_map<const Term*, std::string> originText_;
+  absl::flat_hash_set<std::pair<const Term*, size_t>> fitWarned_;  // (value, field) warned of in lowerAction
+  std::vector<NodeId> opsStack_;  // collectAnd's operands, a stack of nested lowerings
+  std::vector<MergeSeen> mergeSeen_ = std::vector<MergeSeen>(kMergeSeen);
   std::unordered_map<PatKey, std::vector<size_t>, PatKeyHash> ruleIndex_;  // pattern key -> candidate rules
   std::vector<size_t> wildRules_;                                   // rules with a variable pattern
   std::vector<size_t> allRules_;

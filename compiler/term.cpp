@@ -145,6 +145,32 @@ const Term* TermArena::instantiate(const Term* t, int base) {
   return out;
 }
 
+// Mirrors resolve() on the instantiated term level by level (the same depth
+// count and overflow stop), so the result is the same term.
+const Term* TermArena::instantiateResolved(const Term* t, int base, Env env) {
+  if (t->ground) return t;
+  if (!env || overflow_) return instantiate(t, base);
+  if (t->kind == TermKind::Var) {
+    // resolve() walks the renamed variable to its value, then resolves that
+    const Term* v = lookup(base + t->var, env);
+    return v ? resolve(v, env) : var(base + t->var, t->name, t->loc);
+  }
+  if (resolveLevel_ >= kMaxTermDepth) {
+    overflow_ = true;
+    return instantiate(t, base);
+  }
+  const size_t at = scratch_.size();
+  ++resolveLevel_;
+  for (const Term* k : t->kids) {
+    const Term* r = instantiateResolved(k, base, env);
+    scratch_.push_back(r);
+  }
+  --resolveLevel_;
+  const Term* out = list(scratch_.data() + at, t->kids.size(), t->loc, t->square);
+  scratch_.resize(at);
+  return out;
+}
+
 bool TermArena::occurs(int v, const Term* t, Env env) {
   t = walk(t, env);
   if (t->kind == TermKind::Var) return t->var == v;

@@ -109,6 +109,11 @@ public:
   const Term* resolve(const Term* t, Env env);
   // Renames template-local variables v to base+v (rule instantiation).
   const Term* instantiate(const Term* t, int base);
+  // resolve(instantiate(t, base), env) in one pass: the renamed copy of t's
+  // variable-holding spine is built once, resolved, instead of once renamed
+  // and again resolved (half the terms a rule application makes). O(size of
+  // that spine plus the resolved values).
+  const Term* instantiateResolved(const Term* t, int base, Env env);
   // Most general unifier extending env, with occurs check; nullopt if none.
   std::optional<Env> unify(const Term* a, const Term* b, Env env);
 
