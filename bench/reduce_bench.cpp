@@ -58,11 +58,10 @@ int main(int argc, char** argv) {
   for (int r = 0; r < runs; ++r) {
     gapps::SourceManager sm;
     gapps::DiagEngine diags(sm);
-    gapps::SExprArena sexprs;
     gapps::TermArena terms;
     double c0 = cpuSeconds();
     auto t0 = Clock::now();
-    gapps::Module m = gapps::loadModuleText(file, text, sm, sexprs, terms, diags);
+    gapps::Module m = gapps::loadModuleText(file, text, sm, terms, diags);
     auto t1 = Clock::now();
     double c1 = cpuSeconds();
     if (diags.hasErrors()) {

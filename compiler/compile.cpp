@@ -26,8 +26,8 @@ std::unique_ptr<Compilation> runHere(const std::string& path, const std::string*
   c->diags.setWarningsAsErrors(opts.strict);
   try {
     // Front end: a file that does not parse or check is not reduced.
-    Module m = text ? loadModuleText(path, *text, c->sources, c->sexprs, c->terms, c->diags)
-                    : loadModule(path, c->sources, c->sexprs, c->terms, c->diags);
+    Module m = text ? loadModuleText(path, *text, c->sources, c->terms, c->diags)
+                    : loadModule(path, c->sources, c->terms, c->diags);
     c->module = std::make_shared<const Module>(std::move(m));
     if (c->diags.hasErrors()) return c;
     // Reduction, with Rex lowering of every pair.

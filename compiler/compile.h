@@ -12,7 +12,6 @@
 
 #include "program.h"
 #include "reduce.h"
-#include "sexpr.h"
 
 namespace gapps {
 
@@ -26,7 +25,6 @@ public:
   Compilation() : diags(sources) {}
   SourceManager sources;
   DiagEngine diags;
-  SExprArena sexprs;
   TermArena terms;
   std::shared_ptr<const Module> module;
   std::unique_ptr<Program> program;

@@ -83,8 +83,7 @@ struct Scope {
 
 class FrontEnd {
 public:
-  FrontEnd(SourceManager& sm, SExprArena& sa, TermArena& ta, DiagEngine& d)
-      : sm_(sm), sarena_(sa), terms_(ta), diags_(d) {}
+  FrontEnd(SourceManager& sm, TermArena& ta, DiagEngine& d) : sm_(sm), terms_(ta), diags_(d) {}
 
   Module run(int mainFile, const std::string& path) {
     mod_.mainFile = path;
@@ -767,7 +766,11 @@ private:
   }
 
   SourceManager& sm_;
-  SExprArena& sarena_;
+  // The s-expressions live only as long as the front end: the Module holds terms
+  // and strings, never an SExpr, so they are freed before the reduction starts
+  // (about 120 bytes a node: 350 MB for the 12 MB source of a 100,000-pair
+  // benchmark program, memory the reduction then reuses instead of faulting in).
+  SExprArena sarena_;
   TermArena& terms_;
   DiagEngine& diags_;
   Module mod_;
@@ -779,17 +782,16 @@ private:
 
 }  // namespace
 
-Module loadModule(const std::string& path, SourceManager& sm, SExprArena& sarena, TermArena& terms,
-                  DiagEngine& diags) {
+Module loadModule(const std::string& path, SourceManager& sm, TermArena& terms, DiagEngine& diags) {
   int idx = FrontEnd::readFile(path, sm, diags, Loc{});
   if (idx < 0) throw FatalError{};
-  return FrontEnd(sm, sarena, terms, diags).run(idx, path);
+  return FrontEnd(sm, terms, diags).run(idx, path);
 }
 
-Module loadModuleText(const std::string& path, std::string text, SourceManager& sm, SExprArena& sarena,
-                      TermArena& terms, DiagEngine& diags) {
+Module loadModuleText(const std::string& path, std::string text, SourceManager& sm, TermArena& terms,
+                      DiagEngine& diags) {
   int idx = sm.add(path, std::move(text));
-  return FrontEnd(sm, sarena, terms, diags).run(idx, path);
+  return FrontEnd(sm, terms, diags).run(idx, path);
 }
 
 }  // namespace gapps

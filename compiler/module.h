@@ -104,15 +104,13 @@ struct Module {
   int inputIndex(const std::string& n) const;
 };
 
-class SExprArena;
-
 // Reads `path` and everything it includes, checks the declarations and the
 // syntax of every goal and Rex form, and builds the Module. Errors go to diags;
-// the result is meaningful only when diags has no errors.
-Module loadModule(const std::string& path, SourceManager& sm, SExprArena& sarena, TermArena& terms,
-                  DiagEngine& diags);
+// the result is meaningful only when diags has no errors. The s-expressions it
+// reads are freed on return (the Module holds none).
+Module loadModule(const std::string& path, SourceManager& sm, TermArena& terms, DiagEngine& diags);
 // The same from text in memory (tests, fuzzing); `path` names it in messages.
-Module loadModuleText(const std::string& path, std::string text, SourceManager& sm, SExprArena& sarena,
-                      TermArena& terms, DiagEngine& diags);
+Module loadModuleText(const std::string& path, std::string text, SourceManager& sm, TermArena& terms,
+                      DiagEngine& diags);
 
 }  // namespace gapps
