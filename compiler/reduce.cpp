@@ -58,6 +58,9 @@ struct CondNode {
   enum Kind : uint8_t { True, Leaf, And, Guard } kind = True;
   bool ground = true;
   bool product = false;  // And: made by a cross product
+  // A Guard is in the tree outside any guard's alternatives: only then does the
+  // tree's lowering depend on the mode (`real`, guards kept or dropped).
+  bool hasGuard = false;
   // A ground node's lowering, once made (kUnlowered before): [0] with droppable
   // guards dropped, [1] with every guard. Kept here rather than in a map: the
   // end of a deep reduction looks up every node of every pair's tree.
@@ -228,8 +231,12 @@ private:
     return node(std::move(n));
   }
   const CondNode* conj(const CondNode* a, const CondNode* b, bool product) {
-    if (a->kind == CondNode::True && !product) return b;
-    if (b->kind == CondNode::True && !product) return a;
+    // A product node's one effect beyond the conjunction is the mode it lowers
+    // its operands in (collectAnd), which a tree without guards ignores: so a
+    // cross product with an unconditional side makes no node (most of the
+    // products of a wide conjunction, whose `do` goals have no condition).
+    if (a->kind == CondNode::True && (!product || !b->hasGuard)) return b;
+    if (b->kind == CondNode::True && (!product || !a->hasGuard)) return a;
     return andNode(a, b, product);
   }
   // Built in place: the hottest allocation of a deep reduction (O(1)).
@@ -240,12 +247,14 @@ private:
     n->b = b;
     n->product = product;
     n->ground = a->ground && b->ground;
+    n->hasGuard = a->hasGuard || b->hasGuard;
     return n;
   }
   const CondNode* guard(const std::vector<const CondNode*>& dom) {
     CondNode n;
     n.kind = CondNode::Guard;
     n.ground = true;
+    n.hasGuard = true;
     for (const CondNode* d : dom) n.ground = n.ground && d->ground;
     n.dom = domArena_.copy(dom.data(), dom.size());
     n.ndom = dom.size();

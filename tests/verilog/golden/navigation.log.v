@@ -94,34 +94,34 @@ module navigation_core (
     wire t17 = 10'd10 < t15;  // (< 10 t15)
     wire t19 = $signed(11'd0) < $signed(t14);  // (< 0 t14)
     wire t21 = 12'd5 < stan_dist;  // (< 5 stan_dist)
-    wire t23 = t17 & t19;  // (and t17 t19)
-    wire t26 = $signed(t14) <= $signed(11'd0);  // (<= t14 0)
-    wire t27 = t17 & t26;  // (and t17 t26)
-    wire t28 = t15 <= 10'd10;  // (<= t15 10)
-    wire t29 = t28 & t21;  // (and t28 t21)
-    wire [12:0] t31 = {stan_dist, 1'b0};  // (shl stan_dist 1) in [0, 8190]
-    wire [7:0] t32 = (13'd200 < t31) ? 8'd200 : t31[7:0];  // (min 200 t31) in [0, 200]
-    wire t33 = stan_dist <= 12'd5;  // (<= stan_dist 5)
-    wire t34 = t28 & t33;  // (and t28 t33)
+    wire t22 = t17 & t19;  // (and t17 t19)
+    wire t25 = $signed(t14) <= $signed(11'd0);  // (<= t14 0)
+    wire t26 = t17 & t25;  // (and t17 t25)
+    wire t27 = t15 <= 10'd10;  // (<= t15 10)
+    wire t28 = t27 & t21;  // (and t27 t21)
+    wire [12:0] t30 = {stan_dist, 1'b0};  // (shl stan_dist 1) in [0, 8190]
+    wire [7:0] t31 = (13'd200 < t30) ? 8'd200 : t30[7:0];  // (min 200 t30) in [0, 200]
+    wire t32 = stan_dist <= 12'd5;  // (<= stan_dist 5)
+    wire t33 = t27 & t32;  // (and t27 t32)
 
     // ---- pairs, in priority order: p<k>_<goal>_cond, and each field's stored value
     // pair 0: (ach (facing (office-of stan)) [10]) at rules/navigation.gapps:67:7, rule at rules/navigation.gapps:65:1
-    wire p0_ach_facing_cond = t23;
+    wire p0_ach_facing_cond = t22;
     wire signed [15:0] p0_ach_facing_left_wheel_velocity = 16'd80;
     wire signed [15:0] p0_ach_facing_right_wheel_velocity = (-16'd80);
     wire [0:0] p0_ach_facing_speech = 1'd0;  // unspecified: the default
     // pair 1: (ach (facing (office-of stan)) [10]) at rules/navigation.gapps:69:7, rule at rules/navigation.gapps:65:1
-    wire p1_ach_facing_cond = t27;
+    wire p1_ach_facing_cond = t26;
     wire signed [15:0] p1_ach_facing_left_wheel_velocity = (-16'd80);
     wire signed [15:0] p1_ach_facing_right_wheel_velocity = 16'd80;
     wire [0:0] p1_ach_facing_speech = 1'd0;  // unspecified: the default
     // pair 2: (ach (moved-toward (office-of stan)) [5]) at rules/navigation.gapps:75:7, rule at rules/navigation.gapps:73:1
-    wire p2_ach_moved_toward_cond = t29;
-    wire signed [15:0] p2_ach_moved_toward_left_wheel_velocity = {8'b0, t32};
-    wire signed [15:0] p2_ach_moved_toward_right_wheel_velocity = {8'b0, t32};
+    wire p2_ach_moved_toward_cond = t28;
+    wire signed [15:0] p2_ach_moved_toward_left_wheel_velocity = {8'b0, t31};
+    wire signed [15:0] p2_ach_moved_toward_right_wheel_velocity = {8'b0, t31};
     wire [0:0] p2_ach_moved_toward_speech = 1'd0;  // unspecified: the default
     // pair 3: (ach (moved-toward (office-of stan)) [5]) at rules/navigation.gapps:77:7, rule at rules/navigation.gapps:73:1
-    wire p3_ach_moved_toward_cond = t34;
+    wire p3_ach_moved_toward_cond = t33;
     wire signed [15:0] p3_ach_moved_toward_left_wheel_velocity = 16'd0;
     wire signed [15:0] p3_ach_moved_toward_right_wheel_velocity = 16'd0;
     wire [0:0] p3_ach_moved_toward_speech = 1'd1;  // "arrived"
