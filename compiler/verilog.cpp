@@ -38,7 +38,12 @@
 // hdl/gapps_sel_*.v): one named wire per node, named by the pairs it covers,
 // which keeps the file self-contained, avoids a module name shared between two
 // emitted designs, and keeps Verilator away from UNOPTFLAT.
-// One difference from hdl/: `log` with at most 3 pairs is the chain (see selector()).
+// Two differences from hdl/ (see selector()): `log` with at most 3 pairs is the
+// chain, and the generated tree takes the defaults as its last leaf, splitting
+// each node at the largest power of two below its leaf count from the right
+// (hdl/gapps_sel_log.v is the balanced tree over the pairs, then a mux with the
+// defaults): one level shallower where N + 1 is a power of two, and no more
+// iCE40 LUTs than the chain at any N measured.
 // Cost: O(nodes + pairs x fields) time and output.
 #include "verilog.h"
 
@@ -564,12 +569,12 @@ private:
     dflt += "}";
     if (fields().size() == 1) dflt = defaultLit(0);
     std::string vec = fmt::format("[{}:0] ", w - 1);
-    // `log` with N <= 3 pairs emits the chain: there the chain is no deeper than the
-    // tree (N <= ceil(log2(2N)) levels) and has as many generic cells, but it maps to
-    // fewer iCE40 LUTs, because the tree needs shared select ORs the chain does not
-    // (3 pairs of 16 bits, synth_ice40 of yosys 0.23: 33 SB_LUT4 against 35). From 4
-    // pairs on the tree is a level shallower, so it stays (bench/results/selector.md
-    // has the exceptions at 4, 5 and 7). Cost: none in depth or cells.
+    // `log` with N <= 3 pairs emits the chain: there the chain is within the bound
+    // (N <= ceil(log2(2N)) levels) with as many generic cells; at N <= 2 the tree
+    // below is the chain, and at N = 3 the tree's one select OR costs an iCE40 LUT
+    // (3 pairs of 16 bits, synth_ice40 of yosys 0.23: 34 SB_LUT4 against 33), for
+    // a level (2 against 3). From 4 pairs on the tree is shallower and takes no
+    // more LUTs than the chain (bench/results/selector.md). Cost: none in cells.
     const bool chain = opts_.selector == SelectorKind::Linear || n <= 3;
     if (chain) {
       if (opts_.selector == SelectorKind::Linear)
@@ -600,44 +605,72 @@ private:
       s += fmt::format("    wire {}sel_out = sel_chain_0;\n", vec);
       return s;
     }
-    // log: level l node j covers pairs [j*2^l, min((j+1)*2^l, n) - 1]; it is a real
-    // node when it has a right child, else it passes its left child through and
-    // has the same range, so naming nodes by range names each once.
-    int levels = 0;
-    while ((static_cast<size_t>(1) << levels) < n) ++levels;
+    // log: a tree of first-valid nodes (v, d) = (v1 | v2, v1 ? d1 : d2) over N + 1
+    // leaves, the pairs and then the defaults as a leaf that is always valid
+    // (v = 1, d = sel_dflt). A node over m leaves gives the largest power of two
+    // below m to its right subtree and the rest, m - 2^floor(log2(m-1)), to its
+    // left, so the subtrees are complete from the right and the defaults sit at
+    // the bottom of the right spine. The operator is associative, so the tree
+    // equals the priority chain. A node whose range holds the defaults is always
+    // valid: its v is the constant 1 (no gate) and its mux is the last one, so
+    // the defaults need no extra level (a tree over the pairs alone and then a
+    // mux with the defaults is one level deeper where N + 1 is a power of two, and
+    // its first-valid ORs pack into fewer iCE40 LUTs this way: 90 SB_LUT4 against
+    // 99 at N = 7, 49 against 50 at N = 4; bench/results/selector.md).
+    // Depth: ceil(log2(N + 1)) <= ceil(log2(2N)) levels of 2:1 muxes for the data
+    // and of ORs for sel_any.
+    // Size: N muxes of W bits and N - 1 ORs, N*W + N - 1 cells, as the chain.
+    int depth = 0;
+    while ((static_cast<size_t>(1) << depth) < n + 1) ++depth;
+    int bound = 0;
+    while ((static_cast<size_t>(1) << bound) < 2 * n) ++bound;
     s += fmt::format(
-        "    // ---- selector `log`, generated: a balanced tree of first-valid nodes over the N = {}\n"
-        "    // pairs, (v, d) = (v1 | v2, v1 ? d1 : d2), the left (earlier) pair winning. The operator\n"
-        "    // is associative, so the tree equals the priority chain. sel_<a>_<b>_v/_d covers pairs\n"
-        "    // a..b; a node without a right sibling passes through (no wire, no cells).\n"
-        "    // Depth: ceil(log2 N) = {} tree levels + 1 mux with the defaults = ceil(log2(2N)) = {}\n"
-        "    // levels of 2-input gates; size: N-1 ORs and N-1 muxes of W = {} bits plus W final muxes,\n"
-        "    // N*W + N - 1 = {} cells, as many as the chain.\n",
-        n, levels, levels + 1, w, static_cast<long long>(n) * w + (n ? static_cast<long long>(n) - 1 : 0));
+        "    // ---- selector `log`, generated: a tree of first-valid nodes over the N = {} pairs and\n"
+        "    // the defaults, (v, d) = (v1 | v2, v1 ? d1 : d2), the left (earlier) pair winning; the\n"
+        "    // operator is associative, so the tree equals the priority chain. sel_<a>_<b>_v/_d\n"
+        "    // covers pairs a..b, sel_<a>_dflt_d pairs a.. and the defaults (always valid: no v).\n"
+        "    // Each node gives its right subtree the largest power of two below its leaf count.\n"
+        "    // Depth: ceil(log2(N + 1)) = {} mux levels (bound ceil(log2(2N)) = {}); size: N muxes\n"
+        "    // of W = {} bits and N - 1 ORs, N*W + N - 1 = {} cells, as many as the chain.\n",
+        n, depth, bound, w, static_cast<long long>(n) * w + (n ? static_cast<long long>(n) - 1 : 0));
     s += fmt::format("    localparam {}sel_dflt = {};\n", vec, dflt);
     if (n == 0) {
       s += "    wire sel_any = 1'b0;  // no pairs: error always\n";
       s += fmt::format("    wire {}sel_out = sel_dflt;\n", vec);
       return s;
     }
-    auto vName = [&](size_t a, size_t b) {
-      return a == b ? condWire(a) : fmt::format("sel_{}_{}_v", a, b);
-    };
-    auto dName = [&](size_t a, size_t b) { return a == b ? pairData(a) : fmt::format("sel_{}_{}_d", a, b); };
-    for (int l = 1; l <= levels; ++l) {
-      size_t span = static_cast<size_t>(1) << l, half = span / 2;
-      s += fmt::format("    // level {}\n", l);
-      for (size_t a = 0; a < n; a += span) {
-        size_t b = std::min(a + span, n) - 1;
-        if (a + half > b) continue;  // no right child: passes through
-        size_t lb = a + half - 1, ra = a + half;
-        s += fmt::format("    wire sel_{}_{}_v = {} | {};\n", a, b, vName(a, lb), vName(ra, b));
-        s += muxWire(vec, fmt::format("sel_{}_{}_d", a, b), vName(a, lb), dName(a, lb), dName(ra, b));
-      }
-    }
-    s += fmt::format("    wire sel_any = {};\n", vName(0, n - 1));
-    s += muxWire(vec, "sel_out", vName(0, n - 1), dName(0, n - 1), "sel_dflt");
+    s += treeNode(0, n, n, vec);
+    s += fmt::format("    wire sel_any = {};\n", nodeV(0, n - 1));
+    s += fmt::format("    wire {}sel_out = sel_0_dflt_d;\n", vec);
     return s;
+  }
+
+  // The wires of the log selector's subtree over leaves a..b (leaf n: the
+  // defaults), children first. The caller names the node with nodeV/nodeD. A
+  // node holding the defaults has no select of its own to make (it is valid),
+  // but the OR of its pairs, sel_<a>_<N-1>_v, builds sel_any along the spine in
+  // the tree's own shape: ceil(log2(N + 1)) levels, where one OR of the spine's
+  // subtrees written left to right is a chain abc does not rebalance. O(b - a).
+  std::string treeNode(size_t a, size_t b, size_t n, const std::string& vec) {
+    if (a == b) return "";
+    const size_t m = b - a + 1;
+    size_t right = 1;
+    while (right * 2 < m) right *= 2;  // the largest power of two below m
+    const size_t lb = b - right, ra = b - right + 1;
+    std::string s = treeNode(a, lb, n, vec);
+    s += treeNode(ra, b, n, vec);
+    const std::string lv = nodeV(a, lb);
+    if (b != n)
+      s += fmt::format("    wire sel_{}_{}_v = {} | {};\n", a, b, lv, nodeV(ra, b));
+    else if (ra < n)
+      s += fmt::format("    wire sel_{}_{}_v = {} | {};\n", a, n - 1, lv, nodeV(ra, n - 1));
+    s += muxWire(vec, nodeD(a, b, n), lv, nodeD(a, lb, n), nodeD(ra, b, n));
+    return s;
+  }
+  std::string nodeV(size_t a, size_t b) const { return a == b ? condWire(a) : fmt::format("sel_{}_{}_v", a, b); }
+  std::string nodeD(size_t a, size_t b, size_t n) const {
+    if (a == b) return a == n ? std::string("sel_dflt") : pairData(a);
+    return b == n ? fmt::format("sel_{}_dflt_d", a) : fmt::format("sel_{}_{}_d", a, b);
   }
 
   // ---- bits no output depends on ------------------------------------------------------

@@ -285,10 +285,27 @@ TEST(VerilogEmit, LogSelectorIsTheChainUpToThreePairs) {
     EmitResult r = emit(*c, SelectorKind::Log);
     ASSERT_TRUE(r.ok());
     const bool chain = r.verilog.find("wire [7:0] sel_chain_0 = p0_top_cond ? p0_top_f : ") != std::string::npos;
-    const bool tree = r.verilog.find("wire sel_0_1_v = p0_top_cond | p1_top_cond;") != std::string::npos;
+    const bool tree = r.verilog.find("wire [7:0] sel_0_dflt_d = ") != std::string::npos;
     EXPECT_EQ(chain, n <= 3) << "n = " << n << ":\n" << r.verilog;
     EXPECT_EQ(tree, n >= 4) << "n = " << n << ":\n" << r.verilog;
   }
+}
+
+// The tree's shape: the defaults are its last leaf, and each node gives its right
+// subtree the largest power of two below its leaf count (7 pairs: 4 + 4 leaves,
+// three mux levels); sel_any is the OR of every pair along the same tree.
+TEST(VerilogEmit, LogSelectorTreeShape) {
+  auto c = compileText("sel.gapps", selectorProgram(7), {});
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  EmitResult r = emit(*c, SelectorKind::Log);
+  ASSERT_TRUE(r.ok());
+  for (const char* line : {"wire sel_0_3_v = sel_0_1_v | sel_2_3_v;\n",
+                           "wire [7:0] sel_6_dflt_d = p6_top_cond ? p6_top_f : sel_dflt;\n",
+                           "wire sel_4_6_v = sel_4_5_v | p6_top_cond;\n",
+                           "wire [7:0] sel_4_dflt_d = sel_4_5_v ? sel_4_5_d : sel_6_dflt_d;\n",
+                           "wire [7:0] sel_0_dflt_d = sel_0_3_v ? sel_0_3_d : sel_4_dflt_d;\n",
+                           "wire sel_any = sel_0_6_v;\n", "wire [7:0] sel_out = sel_0_dflt_d;\n"})
+    EXPECT_NE(r.verilog.find(line), std::string::npos) << line << "\n" << r.verilog;
 }
 
 // ---- meaning: co-simulation with Icarus Verilog against the evaluator ----------

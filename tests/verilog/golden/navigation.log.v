@@ -126,28 +126,29 @@ module navigation_core (
     wire signed [15:0] p3_ach_moved_toward_right_wheel_velocity = 16'd0;
     wire [0:0] p3_ach_moved_toward_speech = 1'd1;  // "arrived"
 
-    // ---- selector `log`, generated: a balanced tree of first-valid nodes over the N = 4
-    // pairs, (v, d) = (v1 | v2, v1 ? d1 : d2), the left (earlier) pair winning. The operator
-    // is associative, so the tree equals the priority chain. sel_<a>_<b>_v/_d covers pairs
-    // a..b; a node without a right sibling passes through (no wire, no cells).
-    // Depth: ceil(log2 N) = 2 tree levels + 1 mux with the defaults = ceil(log2(2N)) = 3
-    // levels of 2-input gates; size: N-1 ORs and N-1 muxes of W = 33 bits plus W final muxes,
-    // N*W + N - 1 = 135 cells, as many as the chain.
+    // ---- selector `log`, generated: a tree of first-valid nodes over the N = 4 pairs and
+    // the defaults, (v, d) = (v1 | v2, v1 ? d1 : d2), the left (earlier) pair winning; the
+    // operator is associative, so the tree equals the priority chain. sel_<a>_<b>_v/_d
+    // covers pairs a..b, sel_<a>_dflt_d pairs a.. and the defaults (always valid: no v).
+    // Each node gives its right subtree the largest power of two below its leaf count.
+    // Depth: ceil(log2(N + 1)) = 3 mux levels (bound ceil(log2(2N)) = 3); size: N muxes
+    // of W = 33 bits and N - 1 ORs, N*W + N - 1 = 135 cells, as many as the chain.
     localparam [32:0] sel_dflt = {16'd0, 16'd0, 1'd0};
-    // level 1
-    wire sel_0_1_v = p0_ach_facing_cond | p1_ach_facing_cond;
-    wire [32:0] sel_0_1_d = p0_ach_facing_cond
+    wire sel_1_2_v = p1_ach_facing_cond | p2_ach_moved_toward_cond;
+    wire [32:0] sel_1_2_d = p1_ach_facing_cond
+        ? {p1_ach_facing_left_wheel_velocity, p1_ach_facing_right_wheel_velocity, p1_ach_facing_speech}
+        : {p2_ach_moved_toward_left_wheel_velocity, p2_ach_moved_toward_right_wheel_velocity, p2_ach_moved_toward_speech};
+    wire [32:0] sel_3_dflt_d = p3_ach_moved_toward_cond
+        ? {p3_ach_moved_toward_left_wheel_velocity, p3_ach_moved_toward_right_wheel_velocity, p3_ach_moved_toward_speech}
+        : sel_dflt;
+    wire sel_1_3_v = sel_1_2_v | p3_ach_moved_toward_cond;
+    wire [32:0] sel_1_dflt_d = sel_1_2_v ? sel_1_2_d : sel_3_dflt_d;
+    wire sel_0_3_v = p0_ach_facing_cond | sel_1_3_v;
+    wire [32:0] sel_0_dflt_d = p0_ach_facing_cond
         ? {p0_ach_facing_left_wheel_velocity, p0_ach_facing_right_wheel_velocity, p0_ach_facing_speech}
-        : {p1_ach_facing_left_wheel_velocity, p1_ach_facing_right_wheel_velocity, p1_ach_facing_speech};
-    wire sel_2_3_v = p2_ach_moved_toward_cond | p3_ach_moved_toward_cond;
-    wire [32:0] sel_2_3_d = p2_ach_moved_toward_cond
-        ? {p2_ach_moved_toward_left_wheel_velocity, p2_ach_moved_toward_right_wheel_velocity, p2_ach_moved_toward_speech}
-        : {p3_ach_moved_toward_left_wheel_velocity, p3_ach_moved_toward_right_wheel_velocity, p3_ach_moved_toward_speech};
-    // level 2
-    wire sel_0_3_v = sel_0_1_v | sel_2_3_v;
-    wire [32:0] sel_0_3_d = sel_0_1_v ? sel_0_1_d : sel_2_3_d;
+        : sel_1_dflt_d;
     wire sel_any = sel_0_3_v;
-    wire [32:0] sel_out = sel_0_3_v ? sel_0_3_d : sel_dflt;
+    wire [32:0] sel_out = sel_0_dflt_d;
 
     // ---- outputs: slices of the selected vector; error when no pair applies
     assign left_wheel_velocity = sel_out[32:17];
