@@ -84,9 +84,11 @@ def selector_section(data):
     out = ["## Selector scaling: the selector alone", ""]
     out.append("Programs from `bench/gen_selector.py N 16`: pair i is `(if c<i> (do f0 d<i>))`, a bool condition "
                "and a 16-bit action input, so the emitted core is the first-true-pair selector and nothing else. "
-               "Both selectors come from `gapps emit` (not the hand-written `hdl/` modules); `log` is the balanced "
-               "tree from 4 pairs on and the chain up to 3, where the chain is as shallow as the tree "
-               "(n <= ceil(log2(2n))) and maps to fewer LUTs. Generic: `gapps synth "
+               "Both selectors come from `gapps emit` (not the hand-written `hdl/` modules); `log` is, from 4 pairs "
+               "on, a tree of first-valid nodes over the n pairs and the defaults as its last leaf, each node giving "
+               "its right subtree the largest power of two below its leaf count (ceil(log2(n + 1)) levels), and the "
+               "chain up to 3 pairs, where the chain is within the bound (n <= ceil(log2(2n))) and maps to fewer "
+               "LUTs. Generic: `gapps synth "
                "--target generic` (yosys `synth -flatten`; cells from `stat`, depth from `ltp -noff`). iCE40: "
                "`gapps synth --target ice40 --no-pnr` (`synth_ice40`; SB_LUT4 count, LUT depth = SB_LUT4 cells on "
                "the longest path). The bound is ceil(log2(2n)); the goal is the log selector at bound + 1 generic "
@@ -278,22 +280,27 @@ def chain_depth(arr):
 
 
 def tree_depth(arr):
-    """The same for the generated tree: (v, d) = (v1 | v2, v1 ? d1 : d2), an odd last
-    node passed through, then sel_out = v ? d : dflt."""
-    if len(arr) <= 3:  # gapps emits the chain there
+    """The same for the generated tree (verilog.cpp): first-valid nodes (v, d) =
+    (v1 | v2, v1 ? d1 : d2) over the pairs and the defaults as a last leaf that is
+    always valid, each node's right subtree the largest power of two below its leaf
+    count; sel_any is the OR of the pairs along the same tree."""
+    n = len(arr)
+    if n <= 3:  # gapps emits the chain there
         return chain_depth(arr)
-    nodes = list(arr)
-    while len(nodes) > 1:
-        nxt = []
-        for j in range(0, len(nodes), 2):
-            if j + 1 == len(nodes):
-                nxt.append(nodes[j])
-                continue
-            (v1, d1), (v2, d2) = nodes[j], nodes[j + 1]
-            nxt.append((max(v1, v2) + 1, max(v1, d1, d2) + 1))
-        nodes = nxt
-    v, d = nodes[0]
-    return max(v, d) + 1
+    NONE = -1  # the defaults: a constant, no level
+
+    def build(a, b):  # (v, d) of leaves a..b, leaf n the defaults (v: NONE there)
+        if a == b:
+            return (NONE, NONE) if a == n else arr[a]
+        m, right = b - a + 1, 1
+        while right * 2 < m:
+            right *= 2
+        (v1, d1), (v2, d2) = build(a, b - right), build(b - right + 1, b)
+        v = max(v1, v2) + 1 if v2 != NONE else v1  # the OR of the pairs only
+        return v, max(v1, d1, d2) + 1
+
+    v, d = build(0, n)
+    return max(v, d)
 
 
 def read_ltp(path):
@@ -418,38 +425,8 @@ def examples_section(data):
                    f"| {two(xg, 'cells')} | {two(xg, 'depth')} | {fmt(beyond)} | {two(ci, 'lut4')} "
                    f"| {two(ci, 'lutDepth')} | {two(xi, 'lutDepth')} | `{fmt(start)}` |")
         cores[name] = {"pairs": eg["pairs"] if eg else None, "g": cg, "i": ci, "module": eg["module"] if eg else None}
-    out += small_cores(cores)
     out += where_the_rest_comes_from(data, cores)
     return out
-
-
-def small_cores(cores):
-    """The examples of 4 and 5 pairs, where a chain would also meet the depth goal: the
-    linear core is what a chain there would give."""
-    rows = []
-    for name, c in cores.items():
-        if c["pairs"] not in (4, 5) or None in c["g"] or None in c["i"]:
-            continue
-        (gl, gg), (il, ig) = c["g"], c["i"]
-        rows.append(f"| {name} | {c['pairs']} | {gl['cells']['total']} / {gg['cells']['total']} | {gl['depth']} / "
-                    f"{gg['depth']} | {il['lut4']} / {ig['lut4']} | {il['lutDepth']} / {ig['lutDepth']} |")
-    if not rows:
-        return []
-    good, bad = [], []
-    for name, c in cores.items():
-        if c["pairs"] not in (4, 5) or None in c["g"] or None in c["i"]:
-            continue
-        (gl, gg), (il, ig) = c["g"], c["i"]
-        worse = [m for m, x, y in (("cells", gl["cells"]["total"], gg["cells"]["total"]), ("depth", gl["depth"], gg["depth"]),
-                                    ("SB_LUT4", il["lut4"], ig["lut4"]), ("LUT depth", il["lutDepth"], ig["lutDepth"]))
-                 if y > x]
-        (bad if worse else good).append(f"{name} ({', '.join(worse)})" if worse else name)
-    verdict = (f"The tree core is no larger and no deeper on both targets in {len(good)} of {len(good) + len(bad)} "
-               f"({', '.join(good) or 'none'})" + (f"; worse with the tree: {'; '.join(bad)}" if bad else "") + ".")
-    return ["", "Small cores. At 4 and 5 pairs the chain would also meet the generic depth goal and the tree of the "
-            "selector alone takes one SB_LUT4 more (above); on the examples of that size the linear core is what a "
-            "chain would give, so they show what the tree buys or costs in place (linear / log):", "",
-            "| example | pairs | cells | depth | SB_LUT4 | LUT depth |", "|---|---:|---:|---:|---:|---:|"] + rows + ["", verdict]
 
 
 def where_the_rest_comes_from(data, cores):
