@@ -19,6 +19,11 @@
 //        the same as the chain.
 // One named wire per tree node (generate blocks lvl[l].node[j], wires nv, nd):
 // packing the tree into one vector would make Verilator report UNOPTFLAT.
+// `gapps emit` generates its selector per program instead (compiler/verilog.cpp):
+// a tree of the same nodes with the defaults as its last leaf, the largest power
+// of two of leaves on each node's right, ceil(log2(N+1)) levels and no more
+// iCE40 LUTs than the chain (bench/results/selector.md); this module is the
+// textbook tree, for use in hand-written designs.
 `default_nettype none
 
 module gapps_sel_log #(
