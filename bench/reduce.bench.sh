@@ -30,7 +30,7 @@ trap 'rm -rf "$tmp"' EXIT
 field() { sed -n "s/.*\b$1=\([^ ]*\).*/\1/p" <<<"$2"; }
 
 rows=""
-declare -A red cpu pairs
+declare -A red cpu pairs user sys
 for kind in bench-rules bench-deep bench-wide; do
   for n in $SIZES; do
     f=$tmp/$kind-$n.gapps
@@ -43,8 +43,9 @@ for kind in bench-rules bench-deep bench-wide; do
     p=$(field pairs "$line"); r=$(field reduce_s "$line"); c=$(field reduce_cpu_s "$line")
     fe=$(field frontend_s "$line"); tc=$(field total_cpu_s "$line"); rules=$(field rules "$line")
     red[$kind,$n]=$r; cpu[$kind,$n]=$c; pairs[$kind,$n]=$p
+    user[$kind,$n]=$(field reduce_user_s "$line"); sys[$kind,$n]=$(field reduce_sys_s "$line")
     us=$(awk -v c="$c" -v p="$p" 'BEGIN { printf "%.2f", c * 1e6 / p }')
-    rows+="| $kind | $n | $rules | $p | $fe | $r | $c | $us | $tc | $((rss / 1024)) |"$'\n'
+    rows+="| $kind | $n | $rules | $p | $fe | $r | $c | ${user[$kind,$n]} | ${sys[$kind,$n]} | $us | $tc | $((rss / 1024)) |"$'\n'
     echo "reduce.bench: $kind size $n: $line rss_kb=$rss" >&2
   done
 done
@@ -57,7 +58,7 @@ for kind in bench-rules bench-deep bench-wide; do
   prev=""
   for n in $SIZES; do
     if [ -n "$prev" ]; then
-      ratios+="| $kind | ${pairs[$kind,$prev]} -> ${pairs[$kind,$n]} | $(awk -v a="${pairs[$kind,$prev]}" -v b="${pairs[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') | $(awk -v a="${cpu[$kind,$prev]}" -v b="${cpu[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') |"$'\n'
+      ratios+="| $kind | ${pairs[$kind,$prev]} -> ${pairs[$kind,$n]} | $(awk -v a="${pairs[$kind,$prev]}" -v b="${pairs[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') | $(awk -v a="${cpu[$kind,$prev]}" -v b="${cpu[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') | $(awk -v a="${user[$kind,$prev]}" -v b="${user[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') |"$'\n'
     fi
     prev=$n
   done
@@ -65,7 +66,7 @@ for kind in bench-rules bench-deep bench-wide; do
     # The largest size of each kind (bench-deep's 100,000 makes 99,160 pairs).
     if [ "$n" = "${SIZES##* }" ]; then
       ok=$(awk -v c="${cpu[$kind,$n]}" 'BEGIN { print (c < 1.0) ? "yes" : "no" }')
-      verdict+="- $kind, ${pairs[$kind,$n]} pairs: reduction ${cpu[$kind,$n]} s CPU (${red[$kind,$n]} s wall): under 1 s: **$ok**"$'\n'
+      verdict+="- $kind, ${pairs[$kind,$n]} pairs: reduction ${cpu[$kind,$n]} s CPU (user ${user[$kind,$n]} s, system ${sys[$kind,$n]} s; ${red[$kind,$n]} s wall): under 1 s: **$ok**"$'\n'
     fi
   done
 done
@@ -92,14 +93,14 @@ fi
   echo
   echo "Generated programs (\`gapps-gen --kind K --size N --seed 1\`): bench-rules has many rules (an \`or\` tree over N/2 leaf rules of two pairs, distinct functors, defrex dispatch, Rex parameters); bench-deep has chains of 100 nested rule applications, two pairs per level (a pair's condition has up to 100 conjuncts); bench-wide has conjunctions of 24 goals over 12 fields, four pairs each. Front end and reduction are timed by \`gapps_reduce_bench\`, in $RUNS fresh processes (the median by reduction CPU time); CPU time is the figure to compare, as the machine is shared; peak memory is the whole process's, from \`/usr/bin/time -v\`."
   echo
-  echo "| kind | size | rules | pairs | front end (s, wall) | reduce (s, wall) | reduce (s, CPU) | reduce (µs CPU/pair) | front end + reduce (s, CPU) | peak RSS (MiB) |"
-  echo "|---|---|---|---|---|---|---|---|---|---|"
+  echo "| kind | size | rules | pairs | front end (s, wall) | reduce (s, wall) | reduce (s, CPU) | of which user | of which system | reduce (µs CPU/pair) | front end + reduce (s, CPU) | peak RSS (MiB) |"
+  echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   printf "%s" "$rows"
   echo
-  echo "Growth across each 10x step (reduction CPU time; 10 is linear). Times at small sizes are dominated by fixed costs, and from 10,000 to 100,000 pairs the working set leaves the caches; the instruction counts below are the measure of the work done:"
+  echo "Growth across each 10x step (reduction time; 10 is linear), of the CPU time and of its user part. The system part is the kernel's first touch of the memory (zeroing the huge pages the arenas ask for), 0.1 s to 1 s for the same 100,000-pair run on this shared machine, so the CPU ratio across 10,000 -> 100,000 moves with it; the user time and the instruction counts below are the measure of the work done. Times at 1,000 pairs are dominated by fixed costs:"
   echo
-  echo "| kind | pairs | pairs ratio | time ratio |"
-  echo "|---|---|---|---|"
+  echo "| kind | pairs | pairs ratio | CPU time ratio | user time ratio |"
+  echo "|---|---|---|---|---|"
   printf "%s" "$ratios"
   echo
   echo "The largest programs (the goal: 100,000 pairs in under 1 s):"

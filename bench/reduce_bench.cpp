@@ -7,10 +7,14 @@
 // false pairs: reduce()), timing the two phases apart, so that the figures
 // exclude process start-up, file I/O and printing. Prints one line of medians:
 //   pairs=P dag_nodes=D terms=T rules=R runs=N frontend_s=T reduce_s=T total_s=T reduce_cpu_s=T total_cpu_s=T
-//   reduce_min_s=T reduce_max_s=T
-// (wall-clock seconds, and CPU seconds of the process for the same phases).
+//   reduce_min_s=T reduce_max_s=T reduce_user_s=T reduce_sys_s=T
+// (wall-clock seconds, and CPU seconds of the process for the same phases; the
+// reduction's CPU time also split into user and system time: the system time
+// is mostly the kernel's first touch of the memory, zeroing huge pages, and
+// varies from run to run on a shared machine far more than the user time).
 // Exit codes: 0 ok, 1 the program does not compile, 2 bad usage.
 #include <CLI/CLI.hpp>
+#include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
@@ -18,6 +22,8 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "compile.h"
 #include "cli_parse.h"
@@ -30,6 +36,14 @@ double cpuSeconds() {
   timespec ts;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+// User and system CPU time of this process (getrusage), seconds.
+std::pair<double, double> userSysSeconds() {
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  auto sec = [](const timeval& t) { return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) * 1e-6; };
+  return {sec(ru.ru_utime), sec(ru.ru_stime)};
 }
 
 double median(std::vector<double> v) {
@@ -53,7 +67,7 @@ int main(int argc, char** argv) {
 
   using Clock = std::chrono::steady_clock;
   auto secs = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); };
-  std::vector<double> front, red, total, redCpu, totalCpu;
+  std::vector<double> front, red, total, redCpu, totalCpu, redUser, redSys;
   size_t pairs = 0, nodes = 0, rules = 0, termCount = 0;
   for (int r = 0; r < runs; ++r) {
     gapps::SourceManager sm;
@@ -64,6 +78,7 @@ int main(int argc, char** argv) {
     gapps::Module m = gapps::loadModuleText(file, text, sm, terms, diags);
     auto t1 = Clock::now();
     double c1 = cpuSeconds();
+    auto us1 = userSysSeconds();
     if (diags.hasErrors()) {
       std::cerr << diags.render();
       return 1;
@@ -72,6 +87,7 @@ int main(int argc, char** argv) {
     std::unique_ptr<gapps::Program> prog = gapps::reduce(mod, terms, diags, gapps::ReduceOptions{});
     auto t2 = Clock::now();
     double c2 = cpuSeconds();
+    auto us2 = userSysSeconds();
     if (diags.hasErrors()) {
       std::cerr << diags.render();
       return 1;
@@ -80,6 +96,8 @@ int main(int argc, char** argv) {
     red.push_back(secs(t1, t2));
     total.push_back(secs(t0, t2));
     redCpu.push_back(c2 - c1);
+    redUser.push_back(us2.first - us1.first);
+    redSys.push_back(us2.second - us1.second);
     totalCpu.push_back(c2 - c0);
     pairs = prog->pairs.size();
     nodes = prog->dag.size();
@@ -91,6 +109,7 @@ int main(int argc, char** argv) {
             << " frontend_s=" << median(front) << " reduce_s=" << median(red) << " total_s=" << median(total)
             << " reduce_cpu_s=" << median(redCpu) << " total_cpu_s=" << median(totalCpu)
             << " reduce_min_s=" << *std::min_element(red.begin(), red.end())
-            << " reduce_max_s=" << *std::max_element(red.begin(), red.end()) << "\n";
+            << " reduce_max_s=" << *std::max_element(red.begin(), red.end()) << " reduce_user_s=" << median(redUser)
+            << " reduce_sys_s=" << median(redSys) << "\n";
   return 0;
 }

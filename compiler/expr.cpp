@@ -79,6 +79,16 @@ size_t ExprDag::KeyHash::operator()(const KeyView& k) const {
   h ^= static_cast<uint64_t>(k.value) + (h << 6) + (h >> 2);
   h ^= static_cast<uint64_t>(k.value >> 64) + (h << 6) + (h >> 2);
   for (size_t i = 0; i < k.n; ++i) h ^= static_cast<uint64_t>(k.args[i]) + 0x9e3779b9 + (h << 6) + (h >> 2);
+  // The combine above leaves the high bits poorly mixed for small, sequential
+  // operand ids, and absl's table takes the slot from the high bits and the
+  // control byte from the low 7: without a final mix, probes grew with the table
+  // (intern's instructions per node 2.8x from 10,000 to 100,000 pairs of a wide
+  // program). murmur3's 64-bit finalizer, O(1).
+  h ^= h >> 33;
+  h *= 0xff51afd7ed558ccdULL;
+  h ^= h >> 33;
+  h *= 0xc4ceb9fe1a85ec53ULL;
+  h ^= h >> 33;
   return h;
 }
 
