@@ -12,8 +12,9 @@
 # does (a second run in the same process reuses freed memory and is faster).
 # Peak memory from /usr/bin/time -v (one run). Instruction counts (Ir, the
 # repeatable figure on a shared machine) of the reduction alone from callgrind
-# at 1,000 and 10,000 pairs, if valgrind is installed: their ratio is the growth
-# free of timing noise. SIZES and RUNS may be set in the environment.
+# at 1,000, 10,000 and 100,000 pairs, if valgrind is installed: their ratio is
+# the growth free of timing noise. SIZES, IR_SIZES and RUNS may be set in the
+# environment.
 set -euo pipefail
 build=${1:?usage: reduce.bench.sh BUILD_DIR OUTPUT.md}
 out=${2:?usage: reduce.bench.sh BUILD_DIR OUTPUT.md}
@@ -23,6 +24,7 @@ for t in "$gen" "$bench"; do
   [ -x "$t" ] || { echo "reduce.bench.sh: $t is missing (build first)" >&2; exit 2; }
 done
 SIZES=${SIZES:-"1000 10000 100000"}
+IR_SIZES=${IR_SIZES:-"1000 10000 100000"}  # callgrind runs about 50x slower
 RUNS=${RUNS:-3}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -75,7 +77,7 @@ irrows=""
 if command -v valgrind >/dev/null; then
   for kind in bench-rules bench-deep bench-wide; do
     prev=""
-    for n in 1000 10000; do
+    for n in $IR_SIZES; do
       f=$tmp/cg-$kind-$n.gapps
       "$gen" --seed 1 --size "$n" --kind "$kind" -o "$f"
       irv=$(valgrind --tool=callgrind --toggle-collect='gapps::reduce(*' --callgrind-out-file="$tmp/cg.out" \
@@ -97,7 +99,7 @@ fi
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   printf "%s" "$rows"
   echo
-  echo "Growth across each 10x step (reduction time; 10 is linear), of the CPU time and of its user part. The system part is the kernel's first touch of the memory (zeroing the huge pages the arenas ask for), 0.1 s to 1 s for the same 100,000-pair run on this shared machine, so the CPU ratio across 10,000 -> 100,000 moves with it; the user time and the instruction counts below are the measure of the work done. Times at 1,000 pairs are dominated by fixed costs:"
+  echo "Growth across each 10x step (reduction time; 10 is linear), of the CPU time and of its user part. The system part is the kernel's first touch of the memory (zeroing the huge pages the arenas ask for), 0.1 s to 1 s for the same 100,000-pair run on this shared machine, so the CPU ratio across 10,000 -> 100,000 moves with it (the kernel samples the split at its clock tick: it means little below 10,000 pairs). The instruction counts below grow linearly; the times grow faster from 10,000 to 100,000 pairs, where the working set (90 MiB to 830 MiB) leaves the caches and each hash-table probe and arena access costs more. Times at 1,000 pairs are dominated by fixed costs:"
   echo
   echo "| kind | pairs | pairs ratio | CPU time ratio | user time ratio |"
   echo "|---|---|---|---|---|"
