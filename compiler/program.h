@@ -20,6 +20,10 @@ struct Origin {
   std::string goal;  // the goal the innermost rule was reducing, e.g. "(ach (at door1))", or "top-goal"
   Loc ruleLoc;       // that rule's defgoalr (invalid for the top goal)
   Loc formLoc;       // the `do` or `and` form that made the pair
+  // The goal's kind and functor, "ach_at" for (ach (at door1)), the conjuncts of
+  // a conjunctive head joined by "_and_", "top" for the top goal: what the
+  // pair's Verilog wire names say (pairGoalStem legalizes it).
+  std::string head;
 };
 
 struct Pair {

@@ -903,10 +903,26 @@ private:
 
   // The text of a pair's goal. Pairs of a memoized goal share its (ground,
   // resolved once) goal term, so its text is made once, not once per pair.
-  const std::string& originText(const Term* goal) {
+  // Its text and its head (Origin::head), made once per goal term, not per pair.
+  const std::pair<std::string, std::string>& originText(const Term* goal) {
     auto it = originText_.find(goal);
-    if (it == originText_.end()) it = originText_.emplace(goal, goalText(goal)).first;
+    if (it == originText_.end()) it = originText_.emplace(goal, std::make_pair(goalText(goal), goalHead(goal))).first;
     return it->second;
+  }
+  static std::string atomText(const Term* t) {
+    while (t->isList() && t->size() > 0) t = t->kids[0];
+    if (t->kind == TermKind::Int) return toString(t->ival);
+    return t->name ? *t->name : std::string();
+  }
+  static std::string goalHead(const Term* g) {
+    const std::string h = atomText(g);
+    if (g->isList() && g->size() > 1 && (h == "ach" || h == "maint")) return h + "_" + atomText(g->kids[1]);
+    if (g->isList() && g->size() > 1 && h == "and") {
+      std::string s;
+      for (size_t i = 1; i < g->size(); ++i) s += (i > 1 ? "_and_" : "") + goalHead(g->kids[i]);
+      return s;
+    }
+    return h;
   }
 
   void finish(const Pairs& ps) {
@@ -924,7 +940,12 @@ private:
       }
       if (!ok || dag.isFalse(c)) continue;
       const OriginRec* o = p.origin;
-      out.origin = {o->goal ? originText(terms_.resolve(o->goal, p.env)) : "top-goal", o->ruleLoc, o->formLoc};
+      if (o->goal) {
+        const auto& [text, head] = originText(terms_.resolve(o->goal, p.env));
+        out.origin = {text, o->ruleLoc, o->formLoc, head};
+      } else {
+        out.origin = {"top-goal", o->ruleLoc, o->formLoc, "top"};
+      }
       prog_->pairs.push_back(std::move(out));
     }
     buildStringTables();
@@ -999,7 +1020,7 @@ private:
   absl::flat_hash_set<const Term*, TermHash, TermEq> groundOnChain_;
   absl::flat_hash_map<const Term*, Pairs, TermHash, TermEq> memo_;
   int evalNesting_ = 0;
-  absl::flat_hash_map<const Term*, std::string> originText_;
+  absl::flat_hash_map<const Term*, std::pair<std::string, std::string>> originText_;  // goal -> (text, head)
   absl::flat_hash_set<std::pair<const Term*, size_t>> fitWarned_;  // (value, field) warned of in lowerAction
   std::vector<NodeId> opsStack_;  // collectAnd's operands, a stack of nested lowerings
   std::vector<MergeSeen> mergeSeen_ = std::vector<MergeSeen>(kMergeSeen);

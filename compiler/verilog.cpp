@@ -569,6 +569,7 @@ private:
     dflt += "}";
     if (fields().size() == 1) dflt = defaultLit(0);
     std::string vec = fmt::format("[{}:0] ", w - 1);
+    const long long cells = static_cast<long long>(n) * w + (n ? static_cast<long long>(n) - 1 : 0);  // both shapes
     // `log` with N <= 3 pairs emits the chain: there the chain is within the bound
     // (N <= ceil(log2(2N)) levels) with as many generic cells; at N <= 2 the tree
     // below is the chain, and at N = 3 the tree's one select OR costs an iCE40 LUT
@@ -589,7 +590,7 @@ private:
           "    // back on the defaults. Data is the concatenation of a pair's field wires ({} bits).\n"
           "    // Depth: N = {} mux levels (never rebalanced by synthesis); size: N muxes of W bits\n"
           "    // plus an OR tree of N-1 gates for sel_any, N*W + N - 1 = {} cells.\n",
-          w, n, static_cast<long long>(n) * w + (n ? static_cast<long long>(n) - 1 : 0));
+          w, n, cells);
       s += fmt::format("    localparam {}sel_dflt = {};\n", vec, dflt);
       if (n == 0) {
         s += "    wire sel_any = 1'b0;  // no pairs: error always\n";
@@ -632,14 +633,9 @@ private:
         "    // Each node gives its right subtree the largest power of two below its leaf count.\n"
         "    // Depth: ceil(log2(N + 1)) = {} mux levels (bound ceil(log2(2N)) = {}); size: N muxes\n"
         "    // of W = {} bits and N - 1 ORs, N*W + N - 1 = {} cells, as many as the chain.\n",
-        n, depth, bound, w, static_cast<long long>(n) * w + (n ? static_cast<long long>(n) - 1 : 0));
+        n, depth, bound, w, cells);
     s += fmt::format("    localparam {}sel_dflt = {};\n", vec, dflt);
-    if (n == 0) {
-      s += "    wire sel_any = 1'b0;  // no pairs: error always\n";
-      s += fmt::format("    wire {}sel_out = sel_dflt;\n", vec);
-      return s;
-    }
-    s += treeNode(0, n, n, vec);
+    s += treeNode(0, n, n, vec);  // here n >= 4: no pairs is the chain's case
     s += fmt::format("    wire sel_any = {};\n", nodeV(0, n - 1));
     s += fmt::format("    wire {}sel_out = sel_0_dflt_d;\n", vec);
     return s;
@@ -660,10 +656,8 @@ private:
     std::string s = treeNode(a, lb, n, vec);
     s += treeNode(ra, b, n, vec);
     const std::string lv = nodeV(a, lb);
-    if (b != n)
-      s += fmt::format("    wire sel_{}_{}_v = {} | {};\n", a, b, lv, nodeV(ra, b));
-    else if (ra < n)
-      s += fmt::format("    wire sel_{}_{}_v = {} | {};\n", a, n - 1, lv, nodeV(ra, n - 1));
+    const size_t hi = std::min(b, n - 1);  // the last pair covered
+    if (ra <= hi) s += fmt::format("    wire sel_{}_{}_v = {} | {};\n", a, hi, lv, nodeV(ra, hi));
     s += muxWire(vec, nodeD(a, b, n), lv, nodeD(a, lb, n), nodeD(ra, b, n));
     return s;
   }

@@ -26,7 +26,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cctype>
 #include <unordered_map>
 #include <unordered_set>
@@ -192,7 +191,7 @@ VerilogNames assignVerilogNames(const Program& p, const SourceManager& sm, std::
   for (const InputDecl& in : m.inputs) names.inputs.push_back(port(in.name, in.loc, "input", "in", false));
   for (const FieldDecl& f : m.fields) names.fields.push_back(port(f.name, f.loc, "field", "out", true));
   names.pairs.reserve(p.pairs.size());
-  for (size_t k = 0; k < p.pairs.size(); ++k) names.pairs.push_back(pairWireStem(k, p.pairs[k].origin.goal));
+  for (size_t k = 0; k < p.pairs.size(); ++k) names.pairs.push_back(pairWireStem(k, p.pairs[k].origin.head));
 
   // The module name lives in Verilog's definitions name space: only a keyword or
   // an illegal start is a problem. A name taken from the file's stem has no
@@ -225,109 +224,19 @@ VerilogNames assignVerilogNames(const Program& p, const SourceManager& sm, std::
   return names;
 }
 
-namespace {
-
-// One item of a goal text as the reduction prints it (goalText in reduce.cpp):
-// an atom (symbol, number, "string") or a list in (); Rex arguments in [] are
-// read and dropped, as the wire names do not show values.
-struct GoalItem {
-  std::string atom;
-  std::vector<GoalItem> kids;
-  bool list = false;
-};
-
-class GoalTextReader {
-public:
-  explicit GoalTextReader(const std::string& s) : s_(s) {}
-
-  GoalItem item() {
-    skipSpace();
-    GoalItem it;
-    if (i_ < s_.size() && s_[i_] == '(') {
-      ++i_;
-      it.list = true;
-      for (skipSpace(); i_ < s_.size() && s_[i_] != ')'; skipSpace()) {
-        if (s_[i_] == '[') {
-          skipBracket();
-          continue;
-        }
-        it.kids.push_back(item());
-      }
-      if (i_ < s_.size()) ++i_;
-      return it;
-    }
-    if (i_ < s_.size() && s_[i_] == '"') {
-      size_t start = i_++;
-      while (i_ < s_.size() && s_[i_] != '"') i_ += s_[i_] == '\\' ? 2 : 1;
-      i_ = std::min(i_ + 1, s_.size());
-      it.atom = s_.substr(start, i_ - start);
-      return it;
-    }
-    size_t start = i_;
-    while (i_ < s_.size() && !std::isspace(static_cast<unsigned char>(s_[i_])) && s_[i_] != '(' &&
-           s_[i_] != ')' && s_[i_] != '[' && s_[i_] != ']')
-      ++i_;
-    if (i_ == start && i_ < s_.size()) ++i_;  // a stray ']': skip it, so that reading always advances
-    it.atom = s_.substr(start, i_ - start);
-    return it;
-  }
-
-private:
-  void skipSpace() {
-    while (i_ < s_.size() && std::isspace(static_cast<unsigned char>(s_[i_]))) ++i_;
-  }
-  void skipBracket() {
-    int depth = 0;
-    for (; i_ < s_.size(); ++i_) {
-      if (s_[i_] == '"') {
-        for (++i_; i_ < s_.size() && s_[i_] != '"'; ++i_)
-          if (s_[i_] == '\\') ++i_;
-      } else if (s_[i_] == '[') {
-        ++depth;
-      } else if (s_[i_] == ']' && --depth == 0) {
-        ++i_;
-        return;
-      }
-    }
-  }
-  const std::string& s_;
-  size_t i_ = 0;
-};
-
-// The first atom of an item: a functor, or the item itself.
-std::string headOf(const GoalItem& it) {
-  if (!it.list) return it.atom;
-  return it.kids.empty() ? std::string() : headOf(it.kids[0]);
-}
-
-std::string goalStem(const GoalItem& it) {
-  if (!it.list) return it.atom;
-  std::string head = headOf(it);
-  if ((head == "ach" || head == "maint") && it.kids.size() > 1) return head + "_" + headOf(it.kids[1]);
-  if (head == "and" && it.kids.size() > 1) {
-    std::string s;
-    for (size_t i = 1; i < it.kids.size(); ++i) s += (i > 1 ? "_and_" : "") + goalStem(it.kids[i]);
-    return s;
-  }
-  return head;
-}
-
-}  // namespace
-
-// Cost: O(length of the goal text).
-std::string pairGoalStem(const std::string& goalText) {
+// Cost: O(length of the head).
+std::string pairGoalStem(const std::string& head) {
   constexpr size_t kMaxStem = 40;
-  std::string stem = goalText == "top-goal" ? "top" : legalizeIdentifier(goalStem(GoalTextReader(goalText).item()));
-  // legalizeIdentifier leaves letters, digits and '_'; a '"' of a string atom
-  // becomes _x22, so only the start needs a letter.
+  std::string stem = legalizeIdentifier(head);
+  // legalizeIdentifier leaves letters, digits and '_': only the start needs a letter.
   if (stem.empty() || !std::isalpha(static_cast<unsigned char>(stem[0]))) stem = "g" + stem;
   if (stem.size() > kMaxStem) stem.resize(kMaxStem);
   while (stem.size() > 1 && stem.back() == '_') stem.pop_back();
   return stem;
 }
 
-std::string pairWireStem(size_t k, const std::string& goalText) {
-  return fmt::format("p{}_{}", k, pairGoalStem(goalText));
+std::string pairWireStem(size_t k, const std::string& head) {
+  return fmt::format("p{}_{}", k, pairGoalStem(head));
 }
 
 std::string commentSafe(const std::string& s) {

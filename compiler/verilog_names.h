@@ -26,19 +26,17 @@ struct VerilogNames {
   std::vector<std::string> pairs;
 };
 
-// The part of a pair's wire names that says which goal it came from, from the
-// goal text of its origin (Origin::goal): the kind and functor of an ach/maint
-// goal, `(ach (at door1) [5])` -> `ach_at`, `(maint not-crashed)` ->
-// `maint_not_crashed`; the conjuncts of a conjunctive head joined by `and`,
-// `(and (ach (have hammer)) (ach (have saw)))` -> `ach_have_and_ach_have`; `top`
-// for the top goal. Legalized, at most 40 characters, always starting with a
-// letter. Not unique: the p<k>_ in front of it makes the names unique.
-std::string pairGoalStem(const std::string& goalText);
+// The part of a pair's wire names that says which goal it came from: the head
+// of its origin (Origin::head, made by the reduction: `ach_at` for (ach (at
+// door1) [5]), `ach_have_and_ach_have` for a conjunctive head, `top`) legalized,
+// at most 40 characters, always starting with a letter. Not unique: the p<k>_
+// in front of it makes the names unique.
+std::string pairGoalStem(const std::string& head);
 
 // p<k>_<pairGoalStem(goal)>. A Verilog name that no port can take (p<N>_ is
 // reserved) and no other pair's wire has (the digits after `p` end at the
 // first `_`, and the stem starts with a letter).
-std::string pairWireStem(size_t k, const std::string& goalText);
+std::string pairWireStem(size_t k, const std::string& head);
 
 // The Verilog spelling of one gapps symbol: letters, digits and `_` stay, `-`
 // and `.` become `_`, the other symbol characters become `_` plus a mnemonic

@@ -168,21 +168,43 @@ TEST(VerilogEmit, HeaderAndPairComments) {
 }
 
 TEST(VerilogNames, PairGoalStems) {
-  EXPECT_EQ(pairGoalStem("top-goal"), "top");
-  EXPECT_EQ(pairGoalStem("(ach (at door1))"), "ach_at");
-  EXPECT_EQ(pairGoalStem("(ach (facing (office-of stan)) [10])"), "ach_facing");
-  EXPECT_EQ(pairGoalStem("(maint not-crashed)"), "maint_not_crashed");
-  EXPECT_EQ(pairGoalStem("(ach do-say-command [(get-phrase (perceived-command))])"), "ach_do_say_command");
-  EXPECT_EQ(pairGoalStem("(and (ach (have hammer)) (ach (have saw)))"), "ach_have_and_ach_have");
-  EXPECT_EQ(pairGoalStem("(ach (ready? \"a b\"))"), "ach_ready_p");
-  EXPECT_EQ(pairGoalStem("(ach 7up)"), "ach_7up");
-  EXPECT_EQ(pairGoalStem("(7 x)"), "g7");  // never a leading digit
+  EXPECT_EQ(pairGoalStem("top"), "top");
+  EXPECT_EQ(pairGoalStem("ach_at"), "ach_at");
+  EXPECT_EQ(pairGoalStem("maint_not-crashed"), "maint_not_crashed");
+  EXPECT_EQ(pairGoalStem("ach_do-say-command"), "ach_do_say_command");
+  EXPECT_EQ(pairGoalStem("ach_ready?"), "ach_ready_p");
+  EXPECT_EQ(pairGoalStem("7"), "g7");  // never a leading digit
   // At most 40 characters, no trailing '_'.
-  std::string longName = pairGoalStem("(ach (a-very-long-goal-name-that-goes-on-and-on-and-on))");
+  std::string longName = pairGoalStem("ach_a-very-long-goal-name-that-goes-on-and-on-and-on");
   EXPECT_LE(longName.size(), 40u);
   EXPECT_EQ(longName.rfind("ach_a_very_long_goal_name", 0), 0u) << longName;
   EXPECT_NE(longName.back(), '_');
-  EXPECT_EQ(pairWireStem(12, "(ach (at door1))"), "p12_ach_at");
+  EXPECT_EQ(pairWireStem(12, "ach_at"), "p12_ach_at");
+}
+
+// The reduction gives each pair the head of its goal: kind and functor (Rex
+// arguments and the functor's arguments left out), a conjunctive head's
+// conjuncts joined by _and_, `top` for the top goal.
+TEST(VerilogNames, PairHeadsFromTheReduction) {
+  const char* src = R"(
+(declare-inputs (x (int 8)) (near bool))
+(declare-action-vector (v (int 8)))
+(defgoalr (maint not-crashed) (do v 1))
+(defgoalr (ach (facing ?o) d) (if near (do v d)))
+(defgoalr (and (ach (have hammer)) (ach (have saw))) (do v 4))
+(top-goal (prio (maint not-crashed) (ach (facing (office-of stan)) 10)
+                (and (ach (have hammer)) (ach (have saw))) (do v 3)))
+)";
+  auto c = compileText("heads.gapps", src, {});
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  std::vector<std::string> heads;
+  for (const Pair& p : c->program->pairs) heads.push_back(p.origin.head);
+  EXPECT_EQ(heads, (std::vector<std::string>{"maint_not-crashed", "ach_facing", "ach_have_and_ach_have", "top"}));
+  std::vector<Diagnostic> errs;
+  VerilogNames names = assignVerilogNames(*c->program, c->sources, &errs);
+  ASSERT_TRUE(errs.empty());
+  EXPECT_EQ(names.pairs,
+            (std::vector<std::string>{"p0_maint_not_crashed", "p1_ach_facing", "p2_ach_have_and_ach_have", "p3_top"}));
 }
 
 // Each pair's wires are named after the goal its rule reduced, and the comment
