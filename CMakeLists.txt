@@ -34,7 +34,7 @@ find_package(absl REQUIRED)
 file(GLOB GAPPS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/compiler/*.cpp)
 add_library(gapps_core STATIC ${GAPPS_CORE_SOURCES})
 target_include_directories(gapps_core PUBLIC ${CMAKE_SOURCE_DIR}/compiler)
-target_link_libraries(gapps_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json absl::flat_hash_map absl::flat_hash_set absl::hash)
+target_link_libraries(gapps_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json absl::flat_hash_map absl::flat_hash_set absl::hash absl::inlined_vector)
 # Z3 (Debian libz3-dev) decides `gapps check` and `-O`; only smt/check/optimize use its headers.
 find_library(Z3_LIB z3 REQUIRED)
 find_path(Z3_INCLUDE_DIR z3++.h REQUIRED)

@@ -26,9 +26,12 @@
 // went through a cross product (its condition tree has a product node above the
 // guard), because only there can an earlier pair of Π1 fail to stand first.
 //
-// Cost: linear in the pairs produced times the depth of their derivations. Ground
-// ach/maint goals are memoized; conditions are shared trees, so a cross product
-// costs O(1) per pair plus one term per field.
+// Cost: linear in the pairs produced times the depth of their derivations, paid
+// once at the end (a pair's condition has a conjunct per enclosing `if`): a
+// goal's pairs are a shared sequence (Res, SeqNode) that `or`, `if` and a
+// goal's rules extend in O(1) however many pairs it holds. Ground ach/maint
+// goals are memoized; conditions are shared trees, so a cross product costs
+// O(1) per pair plus one term per field.
 #include "reduce.h"
 
 #include <fmt/format.h>
@@ -41,6 +44,7 @@
 
 #include <absl/container/flat_hash_map.h>
 #include <absl/container/flat_hash_set.h>
+#include <absl/container/inlined_vector.h>
 
 #include "arena.h"
 #include "lower_rex.h"
@@ -84,8 +88,8 @@ struct OriginRec {
   Loc formLoc;
 };
 
-// Plain data, copied freely (a memoized goal's pairs are copied at each use):
-// `act` is an immutable array of one term (or nullptr, ⊥) per field, in actArena_.
+// Plain data, copied freely: `act` is an immutable array of one term (or
+// nullptr, ⊥) per field, in actArena_.
 struct RawPair {
   Env env;
   const CondNode* cond;
@@ -94,6 +98,113 @@ struct RawPair {
   uint64_t set = 0;  // bit i: act[i] is set (with at most 64 fields; see combine)
 };
 using Pairs = std::vector<RawPair>;
+
+// A goal's pairs as a persistent sequence: never changed once made, shared by
+// the memo and every use of a goal. `or`, a goal's rules and `if` combine
+// large results in O(1) (Cat, Wrap) where vectors copied every pair at every
+// level and an `if` made a condition node per pair: a chain of d nested rule
+// applications was O(pairs x d) time and memory before the end, and each
+// memoized goal on it held a copy of all the pairs below it. What needs the
+// pairs themselves (a cross product, a prio, closing a memoized goal that has
+// bindings) materializes them: there a Wrap's condition joins each pair's tree
+// by conj, exactly as an eager `if` did. The end walks the tree with the Wraps
+// above a pair on a stack (finish), O(pairs x d) once, as the flat conditions
+// it makes are. Reference counted: what a cross product consumes is freed then.
+struct SeqNode;
+using Seq = std::shared_ptr<const SeqNode>;  // nullptr: no pairs
+using SeqParts = absl::InlinedVector<Seq, 2>;
+struct SeqNode {
+  enum Kind : uint8_t { Leaf, Cat, Wrap } kind = Leaf;
+  bool anyEnv = false;  // some pair has compile-time bindings
+  size_t size = 0;      // pairs
+  RawPair one{};        // Leaf of one pair
+  Pairs pairs;          // Leaf of more
+  SeqParts kids;        // Cat: in order; Wrap: the one sequence wrapped
+  const CondNode* cond = nullptr;  // Wrap: conjoined on the left of each pair's condition
+  const RawPair* leafPairs() const { return size == 1 ? &one : pairs.data(); }
+};
+
+Seq leafSeq(const RawPair& p) {
+  auto n = std::make_shared<SeqNode>();
+  n->size = 1;
+  n->anyEnv = p.env;
+  n->one = p;
+  return n;
+}
+Seq leafSeq(Pairs ps) {
+  if (ps.empty()) return nullptr;
+  if (ps.size() == 1) return leafSeq(ps[0]);
+  auto n = std::make_shared<SeqNode>();
+  n->size = ps.size();
+  for (const RawPair& p : ps) n->anyEnv = n->anyEnv || p.env;
+  n->pairs = std::move(ps);
+  return n;
+}
+
+// What eval returns: a small result as a vector of its own (eager: a vector
+// is one allocation, a sequence node one more, and most results are small), a
+// large one as a sequence (lazy). A cross product's result is a vector of any size, as it is made pair
+// by pair; it becomes a sequence when something is joined to it.
+constexpr size_t kEager = 32;  // pairs: copying these at each level is O(1)
+struct Res {
+  Pairs pairs;  // eager
+  Seq seq;      // lazy; pairs is empty then
+  size_t size() const { return seq ? seq->size : pairs.size(); }
+  bool anyEnv() const {
+    if (seq) return seq->anyEnv;
+    return std::any_of(pairs.begin(), pairs.end(), [](const RawPair& p) { return p.env != nullptr; });
+  }
+  Seq toSeq() && { return seq ? std::move(seq) : leafSeq(std::move(pairs)); }
+};
+
+// The pairs of a result: a vector or Leaf in place, or `tmp` filled by materialize.
+struct PairSpan {
+  const RawPair* data = nullptr;
+  size_t n = 0;
+  const RawPair* begin() const { return data; }
+  const RawPair* end() const { return data + n; }
+};
+
+// Results joined in order, the size known at each step (for checkSize): eager
+// while the whole is at most kEager pairs, else a Cat of sequences.
+struct ResBuilder {
+  Pairs tail;      // the eager pairs after the last part
+  SeqParts parts;  // the sequences before them
+  size_t size = 0;
+  void add(Res r) {
+    if (r.size() == 0) return;
+    size += r.size();
+    if (!r.seq && tail.size() + r.pairs.size() <= kEager) {
+      if (tail.empty())
+        tail = std::move(r.pairs);
+      else
+        tail.insert(tail.end(), r.pairs.begin(), r.pairs.end());
+      return;
+    }
+    flush();
+    if (r.seq)
+      parts.push_back(std::move(r.seq));
+    else
+      tail = std::move(r.pairs);
+  }
+  Res done() {
+    if (parts.empty()) return Res{std::move(tail), nullptr};
+    flush();
+    if (parts.size() == 1) return Res{{}, std::move(parts[0])};
+    auto n = std::make_shared<SeqNode>();
+    n->kind = SeqNode::Cat;
+    n->size = size;
+    for (const Seq& k : parts) n->anyEnv = n->anyEnv || k->anyEnv;
+    n->kids = std::move(parts);
+    return Res{{}, std::move(n)};
+  }
+
+private:
+  void flush() {
+    if (!tail.empty()) parts.push_back(leafSeq(std::move(tail)));
+    tail.clear();
+  }
+};
 
 struct LimitError {};
 
@@ -210,8 +321,7 @@ public:
     try {
       ctx_ = {nullptr, Loc{}};
       const Term* top = terms_.instantiate(mod_.topGoal, terms_.freshVars(mod_.topVars));
-      Pairs ps = eval(top, nullptr);
-      finish(ps);
+      finish(eval(top, nullptr).toSeq());
     } catch (const LimitError&) {
     }
     return std::move(prog_);
@@ -280,6 +390,57 @@ private:
     }
     return c;
   }
+  // ---- pair sequences (SeqNode) --------------------------------------------
+
+  // The pairs of r, each with c conjoined on the left of its condition: in
+  // place if r is small and eager, else a Wrap, O(1).
+  Res wrap(const CondNode* c, Res r) {
+    if (c == trueNode_ || r.size() == 0) return r;  // conj(true, x) is x
+    if (!r.seq && r.pairs.size() <= kEager) {
+      for (RawPair& p : r.pairs) p.cond = conj(c, p.cond, false);
+      return r;
+    }
+    auto n = std::make_shared<SeqNode>();
+    n->kind = SeqNode::Wrap;
+    n->size = r.size();
+    n->cond = c;
+    Seq inner = std::move(r).toSeq();
+    n->anyEnv = inner->anyEnv;
+    n->kids.push_back(std::move(inner));
+    return Res{{}, std::move(n)};
+  }
+  // Appends the pairs of s to out, each Wrap's condition joined by conj, inner
+  // ones first: the trees an eager reduction built. O(pairs x Wraps above them).
+  void append(const SeqNode* s, Pairs& out) {
+    switch (s->kind) {
+      case SeqNode::Leaf: out.insert(out.end(), s->leafPairs(), s->leafPairs() + s->size); return;
+      case SeqNode::Cat:
+        for (const Seq& k : s->kids) append(k.get(), out);
+        return;
+      case SeqNode::Wrap: {
+        const size_t at = out.size();
+        append(s->kids[0].get(), out);
+        for (size_t i = at; i < out.size(); ++i) out[i].cond = conj(s->cond, out[i].cond, false);
+        return;
+      }
+    }
+  }
+  Pairs materialize(const Seq& s) {
+    Pairs out;
+    if (!s) return out;
+    out.reserve(s->size);
+    append(s.get(), out);
+    return out;
+  }
+  Pairs take(Res r) { return r.seq ? materialize(r.seq) : std::move(r.pairs); }
+  // A vector's or Leaf's pairs in place (no copy), else materialized into tmp.
+  PairSpan view(const Res& r, Pairs& tmp) {
+    if (!r.seq) return {r.pairs.data(), r.pairs.size()};
+    if (r.seq->kind == SeqNode::Leaf) return {r.seq->leafPairs(), r.seq->size};
+    tmp = materialize(r.seq);
+    return {tmp.data(), tmp.size()};
+  }
+
   const OriginRec* origin(Loc formLoc) {
     return origins_.make(OriginRec{ctx_.goal, ctx_.ruleLoc, formLoc});
   }
@@ -360,7 +521,7 @@ private:
 
   // ---- evaluation ----------------------------------------------------------
 
-  Pairs eval(const Term* g, Env env) {
+  Res eval(const Term* g, Env env) {
     NestGuard nest(evalNesting_);
     if (evalNesting_ > kMaxGoalNesting) {
       diags_.error(g->loc, fmt::format("goals nested deeper than {} levels in the reduction", kMaxGoalNesting),
@@ -371,17 +532,17 @@ private:
     if (f == Form::Do) return evalDo(g, env);
     if (f == Form::And) return evalAnd(g, env);
     if (f == Form::Or) {
-      Pairs out;
+      ResBuilder out;
       for (size_t i = 1; i < g->size(); ++i) {
-        Pairs p = eval(g->kids[i], env);
-        checkSize(out.size() + p.size(), g);
-        out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
+        Res p = eval(g->kids[i], env);
+        checkSize(out.size + p.size(), g);
+        out.add(std::move(p));
       }
-      return out;
+      return out.done();
     }
     if (f == Form::Not) {
       const Term* n = negate(g->kids[1], g->loc);
-      return n ? eval(n, env) : Pairs{};
+      return n ? eval(n, env) : Res{};
     }
     if (f == Form::If) return evalIf(g, env);
     if (f == Form::Ach || f == Form::Maint) return evalGoal(g, env);
@@ -401,12 +562,12 @@ private:
     return {};
   }
 
-  Pairs evalDo(const Term* g, Env env) {
+  Res evalDo(const Term* g, Env env) {
     const size_t f = static_cast<size_t>(g->kids[1]->ival);
     const Term** act = actArena_.alloc(mod_.fields.size());
     std::fill(act, act + mod_.fields.size(), nullptr);
     act[f] = g->kids[2];
-    return {RawPair{env, trueNode_, act, origin(g->loc), f < 64 ? uint64_t{1} << f : 0}};
+    return Res{{RawPair{env, trueNode_, act, origin(g->loc), f < 64 ? uint64_t{1} << f : 0}}, nullptr};
   }
 
   // The goal (not g), pushed one level inward; nullptr for the empty program.
@@ -437,48 +598,49 @@ private:
     return nullptr;
   }
 
-  Pairs evalIf(const Term* g, Env env) {
+  Res evalIf(const Term* g, Env env) {
     const Term* c = g->kids[1];
     int decided = -1;  // a ground condition that is constant decides the branch now
     if (c->ground) {
       NodeId n = lower_.lowerBool(c);
       if (n != kNoNode && prog_->dag.isConst(n)) decided = prog_->dag.isTrue(n) ? 1 : 0;
     }
-    Pairs out;
+    ResBuilder out;
     if (decided != 0) {
-      Pairs a = eval(g->kids[2], env);
-      const CondNode* l = decided == 1 ? trueNode_ : leaf(c);
-      for (RawPair& p : a) p.cond = conj(l, p.cond, false);
-      out = std::move(a);
+      Res a = eval(g->kids[2], env);
+      out.add(wrap(decided == 1 ? trueNode_ : leaf(c), std::move(a)));
     }
     if (g->size() == 4 && decided != 1) {
-      Pairs b = eval(g->kids[3], env);
+      Res b = eval(g->kids[3], env);
       const CondNode* l = decided == 0 ? trueNode_ : leaf(mk({notSym_, c}, c->loc));
-      for (RawPair& p : b) p.cond = conj(l, p.cond, false);
-      checkSize(out.size() + b.size(), g);
-      out.insert(out.end(), std::make_move_iterator(b.begin()), std::make_move_iterator(b.end()));
+      checkSize(out.size + b.size(), g);
+      out.add(wrap(l, std::move(b)));
     }
-    return out;
+    return out.done();
   }
 
-  Pairs evalPrio(const Term* g, const std::vector<const Term*>& alts, Env env) {
+  Res evalPrio(const Term* g, const std::vector<const Term*>& alts, Env env) {
     Pairs out;
     const CondNode* guards = trueNode_;
     for (size_t i = 0; i < alts.size(); ++i) {
-      Pairs p = eval(alts[i], env);
+      Pairs tmp;
+      const Res ps = eval(alts[i], env);  // p points into it
+      const PairSpan p = view(ps, tmp);
       std::vector<const CondNode*> dom;
       if (i + 1 < alts.size())
         for (const RawPair& q : p) dom.push_back(subst(q.cond, q.env));
       checkGrowth(g->loc, "a 'prio'");
-      for (RawPair& q : p) q.cond = conj(guards, q.cond, false);
-      checkSize(out.size() + p.size(), g);
-      out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
+      checkSize(out.size() + p.n, g);
+      for (RawPair q : p) {
+        q.cond = conj(guards, q.cond, false);
+        out.push_back(q);
+      }
       if (!dom.empty()) guards = conj(guards, guard(std::move(dom)), false);
     }
-    return out;
+    return Res{std::move(out), nullptr};
   }
 
-  Pairs evalAnd(const Term* g, Env env) {
+  Res evalAnd(const Term* g, Env env) {
     const Term* A = g->kids[1];
     const Term* B = g->kids[2];
     auto isGoal = [this](const Term* t) {
@@ -486,7 +648,7 @@ private:
       return f == Form::Ach || f == Form::Maint;
     };
     if (!mod_.conjRules.empty() && isGoal(A) && isGoal(B)) {
-      Pairs out;
+      ResBuilder out;
       bool any = false;
       for (const GoalRule& r : mod_.conjRules) {
         for (int order = 0; order < 2; ++order) {
@@ -496,45 +658,51 @@ private:
           Env e = env;
           if (!matchHead(r.heads[0], x, base, e) || !matchHead(r.heads[1], y, base, e)) continue;
           any = true;
-          Pairs p = applyRule(r, g, base, e, env);
-          checkSize(out.size() + p.size(), g);
-          out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
+          Res p = applyRule(r, g, base, e, env);
+          checkSize(out.size + p.size(), g);
+          out.add(std::move(p));
           break;  // each rule at most once
         }
       }
-      if (any) return out;
+      if (any) return out.done();
     }
-    Pairs pa = eval(A, env);
+    Pairs ta;
+    const Res sa = eval(A, env);  // pa points into it
+    const PairSpan pa = view(sa, ta);
     Pairs out;
     // B is evaluated once per distinct binding environment of A's pairs. Most
     // often all share one, which needs no map (a map and a vector grown pair by
     // pair were three allocations per `and`).
-    std::optional<Pairs> b0;
+    bool haveB0 = false;
+    Res b0;
+    Pairs tb0;
+    PairSpan pb0;
     Env e0 = nullptr;
     absl::flat_hash_map<Env, Pairs> byEnv;  // the environments after the first
     const OriginRec* orig = origin(g->loc);
     for (const RawPair& p : pa) {
-      const Pairs* pb;  // valid until the next emplace (a flat map moves its values)
-      if (!b0) {
+      PairSpan pb;  // valid until the next emplace (a flat map moves its values)
+      if (!haveB0) {
+        haveB0 = true;
         e0 = p.env;
         b0 = eval(B, p.env);
-        pb = &*b0;
-        out.reserve(std::min<size_t>(pa.size() * pb->size(), 4096));  // most products keep most pairs
+        pb = pb0 = view(b0, tb0);
+        out.reserve(std::min<size_t>(pa.n * pb.n, 4096));  // most products keep most pairs
       } else if (p.env == e0) {
-        pb = &*b0;
+        pb = pb0;
       } else {
         auto it = byEnv.find(p.env);
-        if (it == byEnv.end()) it = byEnv.emplace(p.env, eval(B, p.env)).first;
-        pb = &it->second;
+        if (it == byEnv.end()) it = byEnv.emplace(p.env, take(eval(B, p.env))).first;
+        pb = {it->second.data(), it->second.size()};
       }
-      for (const RawPair& q : *pb) {
+      for (const RawPair& q : pb) {
         RawPair r;
         if (!combine(p, q, orig, r)) continue;
         checkSize(out.size() + 1, g);
         out.push_back(std::move(r));
       }
     }
-    return out;
+    return Res{std::move(out), nullptr};
   }
 
   // One pair of a cross product; false if it is unmergeable at compile time.
@@ -680,7 +848,7 @@ private:
   // Evaluates a matched rule's body. Bindings of the rule's own variables are
   // substituted into the body; only bindings of the caller's variables are kept
   // in the environment handed on (so binding chains stay short).
-  Pairs applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env callerEnv) {
+  Res applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env callerEnv) {
     const Term* body = terms_.instantiateResolved(r.body, base, e);
     Env out = callerEnv;
     std::vector<std::pair<int, const Term*>> kept;
@@ -700,22 +868,18 @@ private:
       throw LimitError{};
     }
     chain_.push_back({goal, e, goal->loc});
-    Pairs p = eval(body, out);
+    Res p = eval(body, out);
     chain_.pop_back();
     ctx_ = saved;
     return p;
   }
 
-  Pairs evalGoal(const Term* g, Env env) {
+  Res evalGoal(const Term* g, Env env) {
     const Term* rg = terms_.resolve(g, env);
     checkGrowth(g->loc, "a goal", g);
     if (rg->ground) {
       auto it = memo_.find(rg);
-      if (it != memo_.end()) {
-        Pairs out = it->second;
-        for (RawPair& p : out) p.env = env;
-        return out;
-      }
+      if (it != memo_.end()) return memoHit(it->second, env);
     }
     // A ground goal is its own only variant: it is looked up by value (its cached
     // hash, then structure), in O(1) rather than a key as long as its text, which
@@ -729,7 +893,7 @@ private:
       groundOnChain_.insert(rg);
     else
       onChain_.insert(key);
-    Pairs out;
+    ResBuilder out;
     bool matched = false;
     for (size_t ri : candidateRules(g, env)) {
       const GoalRule& r = mod_.rules[ri];
@@ -737,36 +901,56 @@ private:
       Env e = env;
       if (!matchHead(r.heads[0], g, base, e)) continue;
       matched = true;
-      Pairs p = applyRule(r, g, base, e, env);
-      checkSize(out.size() + p.size(), g);
-      out.insert(out.end(), std::make_move_iterator(p.begin()), std::make_move_iterator(p.end()));
+      Res p = applyRule(r, g, base, e, env);
+      checkSize(out.size + p.size(), g);
+      out.add(std::move(p));
     }
     if (rg->ground)
       groundOnChain_.erase(rg);
     else
       onChain_.erase(key);
     if (!matched) diags_.warning(g->loc, fmt::format("no rule matches the goal '{}'", shortText(rg)), chainNotes());
-    if (out.empty()) prog_->emptyGoals.push_back({goalText(rg), g->loc, !matched});
+    Res res = out.done();
+    if (res.size() == 0) prog_->emptyGoals.push_back({goalText(rg), g->loc, !matched});
     if (rg->ground) {
       // Nothing outside can bind a variable made inside a ground goal's
       // reduction, so its pairs are closed over their own bindings and memoized.
       // A pair without bindings is closed already (subst and resolve are the
-      // identity): nothing is copied. Deep chains of ground goals are all such,
-      // and a new action array per pair per level was O(pairs x depth) memory.
-      for (RawPair& p : out) {
-        if (!p.env) continue;
-        p.cond = subst(p.cond, p.env);
-        p.act = resolveActs(p.act, p.env);
-        if (p.origin->goal && !p.origin->goal->ground) {
-          p.origin = origins_.make(OriginRec{terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
+      // identity): a result without any is memoized as it is, a large one in
+      // O(1). Deep chains of ground goals are all such.
+      if (res.anyEnv()) {
+        Pairs ps = take(std::move(res));
+        for (RawPair& p : ps) {
+          if (!p.env) continue;
+          p.cond = subst(p.cond, p.env);
+          p.act = resolveActs(p.act, p.env);
+          if (p.origin->goal && !p.origin->goal->ground) {
+            p.origin =
+                origins_.make(OriginRec{terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
+          }
+          p.env = nullptr;
         }
-        p.env = nullptr;
+        res = Res{std::move(ps), nullptr};
       }
       checkGrowth(g->loc, "a goal", g);
-      memo_.emplace(rg, out);
-      for (RawPair& p : out) p.env = env;
+      if (!res.seq && res.pairs.size() > kEager) res = Res{{}, std::move(res).toSeq()};
+      if (res.seq) {
+        memo_.emplace(rg, Res{{}, res.seq});
+        return memoHit(res, env);
+      }
+      memo_.emplace(rg, res);  // a copy of at most kEager pairs
+      for (RawPair& p : res.pairs) p.env = env;
     }
-    return out;
+    return res;
+  }
+  // A memoized (closed) result handed to a caller under env: its pairs carry
+  // env on, for what follows them in a cross product. O(1) for a large result
+  // without bindings, else a copy.
+  Res memoHit(const Res& m, Env env) {
+    if (m.seq && !env) return m;
+    Pairs ps = m.seq ? materialize(m.seq) : m.pairs;
+    for (RawPair& p : ps) p.env = env;
+    return Res{std::move(ps), nullptr};
   }
 
   // The action array with every term resolved under env: act itself when no
@@ -801,24 +985,32 @@ private:
     }
     return lowerCondUncached(c, env, real);
   }
-  // Lowers the operands of the and-tree at c, left to right, onto opsStack_; an operand
-  // that is an And is opened unless it is ground and already lowered. Stops at
-  // the first error or false operand: returns false with *stop set to it.
+  // Lowers the operands of the and-tree at c, left to right, onto opsStack_.
+  // Stops at the first error or false operand: returns false with *stop set to it.
   bool collectAnd(const CondNode* c, Env env, bool real, NodeId* stop) {
-    bool r = real || c->product;
-    for (const CondNode* k : {c->a, c->b}) {
-      if (k->kind == CondNode::And && !(k->ground && k->lowered[r ? 1 : 0] != CondNode::kUnlowered)) {
-        if (!collectAnd(k, env, r, stop)) return false;
-        continue;
-      }
-      NodeId n = lowerCond(k, env, r);
-      if (n == kNoNode || prog_->dag.isFalse(n)) {
-        *stop = n;
-        return false;
-      }
-      opsStack_.push_back(n);
+    const bool r = real || c->product;
+    return pushOperand(c->a, env, r, stop) && pushOperand(c->b, env, r, stop);
+  }
+  // One operand of an and-tree: an And is opened unless it is ground and already lowered.
+  bool pushOperand(const CondNode* k, Env env, bool real, NodeId* stop) {
+    if (k->kind == CondNode::And && !(k->ground && k->lowered[real ? 1 : 0] != CondNode::kUnlowered))
+      return collectAnd(k, env, real, stop);
+    NodeId n = lowerCond(k, env, real);
+    if (n == kNoNode || prog_->dag.isFalse(n)) {
+      *stop = n;
+      return false;
     }
+    opsStack_.push_back(n);
     return true;
+  }
+  // The conjunction of the operands on opsStack_ above `at`, popped; `stop` if
+  // collecting them stopped. One vector of the exact size per condition rather
+  // than one grown operand by operand.
+  NodeId popAnd(size_t at, bool ok, NodeId stop) {
+    std::vector<NodeId> ops(opsStack_.begin() + static_cast<ptrdiff_t>(at), opsStack_.end());
+    opsStack_.resize(at);
+    if (!ok) return stop;
+    return prog_->dag.mkAnd(std::move(ops));
   }
   NodeId lowerCondUncached(const CondNode* c, Env env, bool real) {
     ExprDag& dag = prog_->dag;
@@ -831,15 +1023,11 @@ private:
         // operand, up to kFlatten operands, at every level: O(k x kFlatten) time
         // and as many DAG nodes per pair, which dominated deep reductions.)
         // The operands go on opsStack_ above `at` (a nested lowering, of a
-        // guard's alternatives, works above them and pops its own): one vector
-        // of the exact size per condition rather than one grown operand by operand.
+        // guard's alternatives, works above them and pops its own).
         const size_t at = opsStack_.size();
         NodeId stop = kNoNode;
         const bool ok = collectAnd(c, env, real, &stop);
-        std::vector<NodeId> ops(opsStack_.begin() + static_cast<ptrdiff_t>(at), opsStack_.end());
-        opsStack_.resize(at);
-        if (!ok) return stop;
-        return dag.mkAnd(std::move(ops));
+        return popAnd(at, ok, stop);
       }
       case CondNode::Guard: {
         if (!real) return dag.trueNode();
@@ -925,30 +1113,63 @@ private:
     return h;
   }
 
-  void finish(const Pairs& ps) {
-    ExprDag& dag = prog_->dag;
-    for (const RawPair& p : ps) {
-      NodeId c = lowerCond(p.cond, p.env, false);
-      Pair out;
-      out.cond = c;
-      out.action.reserve(mod_.fields.size());
-      bool ok = c != kNoNode;
-      for (size_t i = 0; i < mod_.fields.size(); ++i) {
-        NodeId a = p.act[i] ? lowerAction(p.act[i], p.env, i) : kNoNode;
-        ok = ok && (!p.act[i] || a != kNoNode);
-        out.action.push_back(a);
-      }
-      if (!ok || dag.isFalse(c)) continue;
-      const OriginRec* o = p.origin;
-      if (o->goal) {
-        const auto& [text, head] = originText(terms_.resolve(o->goal, p.env));
-        out.origin = {text, o->ruleLoc, o->formLoc, head};
-      } else {
-        out.origin = {"top-goal", o->ruleLoc, o->formLoc, "top"};
-      }
-      prog_->pairs.push_back(std::move(out));
-    }
+  // The program: the pairs of the top goal's sequence in order, each lowered.
+  void finish(const Seq& top) {
+    std::vector<const CondNode*> wraps;
+    if (top) finishSeq(*top, wraps);
     buildStringTables();
+  }
+  // `wraps`: the conditions of the Wraps above s, outermost first.
+  void finishSeq(const SeqNode& s, std::vector<const CondNode*>& wraps) {
+    switch (s.kind) {
+      case SeqNode::Leaf:
+        for (const RawPair* p = s.leafPairs(); p != s.leafPairs() + s.size; ++p) finishPair(*p, lowerUnder(wraps, *p));
+        return;
+      case SeqNode::Cat:
+        for (const Seq& k : s.kids) finishSeq(*k, wraps);
+        return;
+      case SeqNode::Wrap:
+        wraps.push_back(s.cond);
+        finishSeq(*s.kids[0], wraps);
+        wraps.pop_back();
+        return;
+    }
+  }
+  // The lowered condition of p under `wraps`: what lowerCond gives for the tree
+  // conj(w1, conj(w2, .. conj(wk, p.cond))) that materialize would build, in
+  // the same order of lowering, without building it: O(k + p's tree).
+  NodeId lowerUnder(const std::vector<const CondNode*>& wraps, const RawPair& p) {
+    const bool own = p.cond->kind != CondNode::True;  // conj(wk, true) is wk
+    if (wraps.empty()) return lowerCond(p.cond, p.env, false);
+    if (wraps.size() == 1 && !own) return lowerCond(wraps[0], p.env, false);
+    const size_t at = opsStack_.size();
+    NodeId stop = kNoNode;
+    bool ok = true;
+    for (size_t i = 0; ok && i < wraps.size(); ++i) ok = pushOperand(wraps[i], p.env, false, &stop);
+    if (ok && own) ok = pushOperand(p.cond, p.env, false, &stop);
+    return popAnd(at, ok, stop);
+  }
+  // One pair of the program, its condition c lowered: dropped if c is false or
+  // something in it could not be lowered (reported there).
+  void finishPair(const RawPair& p, NodeId c) {
+    Pair out;
+    out.cond = c;
+    out.action.reserve(mod_.fields.size());
+    bool ok = c != kNoNode;
+    for (size_t i = 0; i < mod_.fields.size(); ++i) {
+      NodeId a = p.act[i] ? lowerAction(p.act[i], p.env, i) : kNoNode;
+      ok = ok && (!p.act[i] || a != kNoNode);
+      out.action.push_back(a);
+    }
+    if (!ok || prog_->dag.isFalse(c)) return;
+    const OriginRec* o = p.origin;
+    if (o->goal) {
+      const auto& [text, head] = originText(terms_.resolve(o->goal, p.env));
+      out.origin = {text, o->ruleLoc, o->formLoc, head};
+    } else {
+      out.origin = {"top-goal", o->ruleLoc, o->formLoc, "top"};
+    }
+    prog_->pairs.push_back(std::move(out));
   }
 
   // Each string field's table: its default first, then the strings its actions
@@ -1018,7 +1239,7 @@ private:
   std::vector<ChainEntry> chain_;
   std::unordered_set<std::string> onChain_;
   absl::flat_hash_set<const Term*, TermHash, TermEq> groundOnChain_;
-  absl::flat_hash_map<const Term*, Pairs, TermHash, TermEq> memo_;
+  absl::flat_hash_map<const Term*, Res, TermHash, TermEq> memo_;  // small: eager; large: a sequence
   int evalNesting_ = 0;
   absl::flat_hash_map<const Term*, std::pair<std::string, std::string>> originText_;  // goal -> (text, head)
   absl::flat_hash_set<std::pair<const Term*, size_t>> fitWarned_;  // (value, field) warned of in lowerAction

@@ -268,6 +268,56 @@ TEST(Simplify, FalseConditionsDropPairs) {
   EXPECT_EQ(reduceOk(prog("(top-goal (if p (or (if (not p) (do a 1)) (do a 2))))")), Strings{"p -> 2 _ _"});
 }
 
+// Results larger than the reduction keeps in vectors (kEager, 32 pairs) are
+// shared sequences, extended in O(1) by `if`, `or` and goals and materialized
+// where the pairs themselves are needed: each way must give the pairs an eager
+// reduction gives. (lv n) for n < 80 is (if (< x n-40) (do a n) (ach (lv n+1))).
+std::string chain() {
+  std::string s;
+  for (int n = 0; n < 80; ++n)
+    s += "(defgoalr (ach (lv " + std::to_string(n) + ")) (if (< x " + std::to_string(n - 40) + ") (do a " +
+         std::to_string(n) + ") (ach (lv " + std::to_string(n + 1) + "))))\n";
+  return s + "(defgoalr (ach (lv 80)) (do a 99))\n";
+}
+// The pairs of (ach (lv from)) under the condition `outer` (empty: none), `b` set to b.
+Strings chainPairs(int from, const std::string& outer, const std::string& b) {
+  Strings v;
+  for (int k = from; k <= 80; ++k) {
+    std::vector<std::string> c;
+    if (!outer.empty()) c.push_back(outer);
+    for (int j = from; j < k; ++j) c.push_back("(<= " + std::to_string(j - 40) + " x)");
+    if (k < 80) c.push_back("(< x " + std::to_string(k - 40) + ")");
+    std::string cond = c.size() == 1 ? c[0] : "(and";
+    if (c.size() > 1) {
+      for (const std::string& x : c) cond += " " + x;
+      cond += ")";
+    }
+    v.push_back(cond + " -> " + std::to_string(k < 80 ? k : 99) + " " + b + " _");
+  }
+  return v;
+}
+Strings cat(Strings a, const Strings& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+TEST(Sequences, LongChainsConjoinEveryEnclosingCondition) {
+  // (lv 30) again, memoized (51 pairs), under a condition of its own.
+  EXPECT_EQ(reduceOk(prog(chain() + "(top-goal (or (ach (lv 0)) (if p (ach (lv 30)))))")),
+            cat(chainPairs(0, "", "_"), chainPairs(30, "p", "_")));
+}
+
+TEST(Sequences, MaterializedWherePairsAreNeeded) {
+  // A cross product, a prio, and a goal reduced under bindings (closed before
+  // it is memoized) all take the pairs one by one.
+  EXPECT_EQ(reduceOk(prog(chain() + "(top-goal (and (ach (lv 0)) (do b 1)))")), chainPairs(0, "", "1"));
+  EXPECT_EQ(reduceOk(prog(chain() + "(top-goal (prio (ach (lv 0)) (do a 5)))")),
+            cat(chainPairs(0, "", "_"), Strings{"true -> 5 _ _"}));
+  EXPECT_EQ(reduceOk(prog(chain() + "(defgoalr (ach (pick 2)) (do b 2))"
+                                    "(top-goal (and (ach (pick ?v)) (or (ach (lv 0)) (if p (ach (lv 30))))))")),
+            cat(chainPairs(0, "", "2"), chainPairs(30, "p", "2")));
+}
+
 TEST(Memo, RepeatedSubgoalGivesTheSamePairs) {
   auto v = reduceOk(prog(R"(
     (defgoalr (ach sub) (if p (do a 1) (do a 2)))
