@@ -1115,12 +1115,25 @@ private:
 
   // The program: the pairs of the top goal's sequence in order, each lowered.
   void finish(const Seq& top) {
-    std::vector<const CondNode*> wraps;
+    WrapStack wraps;
     if (top) finishSeq(*top, wraps);
     buildStringTables();
   }
-  // `wraps`: the conditions of the Wraps above s, outermost first.
-  void finishSeq(const SeqNode& s, std::vector<const CondNode*>& wraps) {
+  // The conditions of the Wraps above the part of the sequence being finished,
+  // outermost first, and the lowerings of their longest prefix of ground leaves
+  // that lowered to neither false nor an error. Every pair below shares that
+  // prefix: a pair under k Wraps copies it (O(k) words) rather than making k
+  // calls, which were a fifth of a deep reduction.
+  struct WrapStack {
+    std::vector<const CondNode*> conds;
+    std::vector<NodeId> lowered;  // of conds[0 .. lowered.size())
+    void push(const CondNode* c) { conds.push_back(c); }
+    void pop() {
+      conds.pop_back();
+      if (lowered.size() > conds.size()) lowered.pop_back();
+    }
+  };
+  void finishSeq(const SeqNode& s, WrapStack& wraps) {
     switch (s.kind) {
       case SeqNode::Leaf:
         for (const RawPair* p = s.leafPairs(); p != s.leafPairs() + s.size; ++p) finishPair(*p, lowerUnder(wraps, *p));
@@ -1129,23 +1142,29 @@ private:
         for (const Seq& k : s.kids) finishSeq(*k, wraps);
         return;
       case SeqNode::Wrap:
-        wraps.push_back(s.cond);
+        wraps.push(s.cond);
         finishSeq(*s.kids[0], wraps);
-        wraps.pop_back();
+        wraps.pop();
         return;
     }
   }
-  // The lowered condition of p under `wraps`: what lowerCond gives for the tree
-  // conj(w1, conj(w2, .. conj(wk, p.cond))) that materialize would build, in
-  // the same order of lowering, without building it: O(k + p's tree).
-  NodeId lowerUnder(const std::vector<const CondNode*>& wraps, const RawPair& p) {
+  // The lowered condition of p under the Wraps w1..wk: what lowerCond gives for
+  // the tree conj(w1, conj(w2, .. conj(wk, p.cond))) that materialize would
+  // build, in the same order of lowering, without building it: O(k + p's tree).
+  NodeId lowerUnder(WrapStack& w, const RawPair& p) {
     const bool own = p.cond->kind != CondNode::True;  // conj(wk, true) is wk
-    if (wraps.empty()) return lowerCond(p.cond, p.env, false);
-    if (wraps.size() == 1 && !own) return lowerCond(wraps[0], p.env, false);
+    if (w.conds.empty()) return lowerCond(p.cond, p.env, false);
+    if (w.conds.size() == 1 && !own) return lowerCond(w.conds[0], p.env, false);
     const size_t at = opsStack_.size();
+    opsStack_.insert(opsStack_.end(), w.lowered.begin(), w.lowered.end());
     NodeId stop = kNoNode;
     bool ok = true;
-    for (size_t i = 0; ok && i < wraps.size(); ++i) ok = pushOperand(wraps[i], p.env, false, &stop);
+    for (size_t i = w.lowered.size(); ok && i < w.conds.size(); ++i) {
+      const CondNode* c = w.conds[i];
+      ok = pushOperand(c, p.env, false, &stop);
+      // A ground leaf lowers to one operand, the same for every pair.
+      if (ok && i == w.lowered.size() && c->kind == CondNode::Leaf && c->ground) w.lowered.push_back(opsStack_.back());
+    }
     if (ok && own) ok = pushOperand(p.cond, p.env, false, &stop);
     return popAnd(at, ok, stop);
   }
