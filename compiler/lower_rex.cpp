@@ -18,6 +18,17 @@ namespace gapps {
 RexLowering::RexLowering(const Module& mod, ExprDag& dag, TermArena& terms, DiagEngine& diags)
     : mod_(mod), dag_(dag), terms_(terms), diags_(diags) {
   for (const InputDecl& in : mod_.inputs) inputNodes_.push_back(dag_.addInput(in.type.valueType()));
+  static const std::pair<const char*, RexOp> kOps[] = {
+      {"+", RexOp::Add},       {"-", RexOp::Sub},        {"*", RexOp::Mul},       {"abs", RexOp::Abs},
+      {"min", RexOp::Min},     {"max", RexOp::Max},      {"bitand", RexOp::BitAnd}, {"bitor", RexOp::BitOr},
+      {"bitxor", RexOp::BitXor}, {"bitnot", RexOp::BitNot}, {"shl", RexOp::Shl},   {"shr", RexOp::Shr},
+      {"=", RexOp::Eq},        {"/=", RexOp::Ne},        {"!=", RexOp::Ne},       {"<", RexOp::Lt},
+      {"<=", RexOp::Le},       {">", RexOp::Gt},         {">=", RexOp::Ge},       {"and", RexOp::And},
+      {"or", RexOp::Or},       {"not", RexOp::Not},      {"xor", RexOp::Xor},     {"if", RexOp::If},
+  };
+  for (const auto& [name, op] : kOps) ops_.emplace(terms_.intern(name), op);
+  trueName_ = terms_.intern("true");
+  falseName_ = terms_.intern("false");
 }
 
 std::string RexLowering::typeName(NodeId n) const {
@@ -30,6 +41,14 @@ std::string RexLowering::typeName(NodeId n) const {
   return "?";
 }
 
+std::vector<std::pair<Loc, std::string>> RexLowering::chainNotes(size_t last) const {
+  std::vector<std::pair<Loc, std::string>> notes;
+  for (size_t i = calls_.size() - std::min(last, calls_.size()); i < calls_.size(); ++i)
+    notes.push_back({calls_[i].call->loc, fmt::format("in the expansion of '{}' by the function '{}' defined here",
+                                                      toString(calls_[i].call), calls_[i].def->headText)});
+  return notes;
+}
+
 bool RexLowering::expectKind(const Term* at, NodeId n, VType kind, const char* what, const std::string* op) {
   if (n == kNoNode) return false;
   if (dag_.node(n).type.kind == kind) return true;
@@ -38,7 +57,7 @@ bool RexLowering::expectKind(const Term* at, NodeId n, VType kind, const char* w
   // that type-checks was a tenth of the lowering's time.
   std::string w = op ? fmt::format(fmt::runtime(what), *op) : std::string(what);
   diags_.error(at->loc, fmt::format("{} must be {}, but '{}' is {}", w, want, toString(at), typeName(n)),
-               callChain_);
+               chainNotes());
   return false;
 }
 
@@ -47,7 +66,7 @@ NodeId RexLowering::make(const Term* at, Op op, std::vector<NodeId> args, int k)
     if (a == kNoNode) return kNoNode;
   std::string err;
   NodeId n = dag_.make(op, std::move(args), &err, k);
-  if (n == kNoNode) diags_.error(at->loc, fmt::format("in '{}': {}", toString(at), err), callChain_);
+  if (n == kNoNode) diags_.error(at->loc, fmt::format("in '{}': {}", toString(at), err), chainNotes());
   return n;
 }
 
@@ -63,7 +82,7 @@ NodeId RexLowering::lower(const Term* t) {
       if (!nestingReported_)
         diags_.error(t->loc, fmt::format("a Rex expression nested deeper than {} levels (after defrex expansion)",
                                          kMaxRexNesting),
-                     {callChain_.end() - std::min<ptrdiff_t>(3, static_cast<ptrdiff_t>(callChain_.size())), callChain_.end()});
+                     chainNotes(3));
       nestingReported_ = true;
       return kNoNode;
     }
@@ -96,21 +115,26 @@ NodeId RexLowering::lowerUncached(const Term* t) {
     case TermKind::Var:
       diags_.error(t->loc, fmt::format("compile-time variable '{}' is still unbound where its value is needed",
                                        t->name ? *t->name : "?"),
-                   callChain_);
+                   chainNotes());
       return kNoNode;
     case TermKind::Sym: {
       const std::string& n = *t->name;
-      if (n == "true") return dag_.constBool(true);
-      if (n == "false") return dag_.constBool(false);
+      if (t->name == trueName_) return dag_.constBool(true);
+      if (t->name == falseName_) return dag_.constBool(false);
       int i = mod_.inputIndex(n);
       if (i >= 0) return inputNodes_[static_cast<size_t>(i)];
       diags_.error(t->loc, fmt::format("'{}' is not a Rex value here: not an input, constant or bound parameter", n),
-                   callChain_);
+                   chainNotes());
       return kNoNode;
     }
     case TermKind::List: break;
   }
   const std::string& op = t->head();
+  // By the address of the interned head symbol: a chain of string compares per
+  // term was a measurable part of lowering. O(1).
+  RexOp code = RexOp::Call;
+  if (!t->kids.empty() && t->kids[0]->kind == TermKind::Sym)
+    if (auto it = ops_.find(t->kids[0]->name); it != ops_.end()) code = it->second;
   const TermList& k = t->kids;
   size_t argc = k.size() - 1;
   auto ints = [&](size_t from) {
@@ -136,85 +160,92 @@ NodeId RexLowering::lowerUncached(const Term* t) {
     for (size_t i = 1; i < v.size(); ++i) acc = make(t, o, {acc, v[i]});
     return acc;
   };
-  if (op == "+") {
-    auto v = ints(1);
-    return v.size() == 1 ? v[0] : fold(Op::Add, v);
-  }
-  if (op == "-") {
-    auto v = ints(1);
-    return argc == 1 ? make(t, Op::Neg, v) : make(t, Op::Sub, v);
-  }
-  if (op == "*") return fold(Op::Mul, ints(1));
-  if (op == "abs") return make(t, Op::Abs, ints(1));
-  if (op == "min") return fold(Op::Min, ints(1));
-  if (op == "max") return fold(Op::Max, ints(1));
-  if (op == "bitand") return fold(Op::BitAnd, ints(1));
-  if (op == "bitor") return fold(Op::BitOr, ints(1));
-  if (op == "bitxor") return fold(Op::BitXor, ints(1));
-  if (op == "bitnot") return make(t, Op::BitNot, ints(1));
-  if (op == "shl" || op == "shr") {
-    NodeId a = lower(k[1]);
-    if (!expectKind(k[1], a, VType::Int, "the operand of '{}'", &op)) return kNoNode;
-    if (k[2]->kind != TermKind::Int || k[2]->ival < 0 || k[2]->ival > 64) {
-      diags_.error(k[2]->loc, fmt::format("the shift of '{}' must be a constant from 0 to 64, found '{}'", op,
-                                          toString(k[2])),
-                   callChain_);
-      return kNoNode;
+  auto coerce = [&](NodeId& x, const Term* xt, NodeId other) {  // a bool against the literal 0 or 1
+    if (dag_.node(other).type.kind == VType::Bool && xt->kind == TermKind::Int && (xt->ival == 0 || xt->ival == 1))
+      x = dag_.constBool(xt->ival == 1);
+  };
+  switch (code) {
+    case RexOp::Add: {
+      auto v = ints(1);
+      return v.size() == 1 ? v[0] : fold(Op::Add, v);
     }
-    return make(t, op == "shl" ? Op::Shl : Op::Shr, {a}, static_cast<int>(k[2]->ival));
-  }
-  if (op == "=" || op == "/=" || op == "!=" || op == "<" || op == "<=" || op == ">" || op == ">=") {
-    const bool ordered = op != "=" && op != "/=" && op != "!=";
-    NodeId a = lower(k[1]), b = lower(k[2]);
-    if (a == kNoNode || b == kNoNode) return kNoNode;
-    // A bool compared with the literal 0 or 1.
-    auto coerce = [&](NodeId& x, const Term* xt, NodeId other) {
-      if (dag_.node(other).type.kind == VType::Bool && xt->kind == TermKind::Int && (xt->ival == 0 || xt->ival == 1))
-        x = dag_.constBool(xt->ival == 1);
-    };
-    coerce(a, k[1], b);
-    coerce(b, k[2], a);
-    VType ka = dag_.node(a).type.kind, kb = dag_.node(b).type.kind;
-    if (ka != kb) {
-      diags_.error(t->loc, fmt::format("'{}' compares {} with {}", op, typeName(a), typeName(b)), callChain_);
-      return kNoNode;
+    case RexOp::Sub: {
+      auto v = ints(1);
+      return argc == 1 ? make(t, Op::Neg, v) : make(t, Op::Sub, v);
     }
-    if (ordered && ka != VType::Int) {
-      diags_.error(t->loc, fmt::format("'{}' orders integers only; its operands here are {}", op, typeName(a)),
-                   callChain_);
-      return kNoNode;
+    case RexOp::Mul: return fold(Op::Mul, ints(1));
+    case RexOp::Abs: return make(t, Op::Abs, ints(1));
+    case RexOp::Min: return fold(Op::Min, ints(1));
+    case RexOp::Max: return fold(Op::Max, ints(1));
+    case RexOp::BitAnd: return fold(Op::BitAnd, ints(1));
+    case RexOp::BitOr: return fold(Op::BitOr, ints(1));
+    case RexOp::BitXor: return fold(Op::BitXor, ints(1));
+    case RexOp::BitNot: return make(t, Op::BitNot, ints(1));
+    case RexOp::Shl:
+    case RexOp::Shr: {
+      NodeId a = lower(k[1]);
+      if (!expectKind(k[1], a, VType::Int, "the operand of '{}'", &op)) return kNoNode;
+      if (k[2]->kind != TermKind::Int || k[2]->ival < 0 || k[2]->ival > 64) {
+        diags_.error(k[2]->loc, fmt::format("the shift of '{}' must be a constant from 0 to 64, found '{}'", op,
+                                            toString(k[2])),
+                     chainNotes());
+        return kNoNode;
+      }
+      return make(t, code == RexOp::Shl ? Op::Shl : Op::Shr, {a}, static_cast<int>(k[2]->ival));
     }
-    if (op == "=") return make(t, Op::Eq, {a, b});
-    if (op == "/=" || op == "!=") return make(t, Op::Ne, {a, b});
-    if (op == "<") return make(t, Op::Lt, {a, b});
-    if (op == "<=") return make(t, Op::Le, {a, b});
-    if (op == ">") return make(t, Op::Lt, {b, a});
-    return make(t, Op::Le, {b, a});
-  }
-  if (op == "and" || op == "or") {
-    auto v = bools(1);
-    for (NodeId n : v)
-      if (n == kNoNode) return kNoNode;
-    return op == "and" ? dag_.mkAnd(std::move(v)) : dag_.mkOr(std::move(v));
-  }
-  if (op == "not") return make(t, Op::Not, bools(1));
-  if (op == "xor") return make(t, Op::Xor, bools(1));
-  if (op == "if") {
-    NodeId c = lowerBool(k[1]);
-    NodeId a = lower(k[2]), b = lower(k[3]);
-    if (c == kNoNode || a == kNoNode || b == kNoNode) return kNoNode;
-    auto coerce = [&](NodeId& x, const Term* xt, NodeId other) {
-      if (dag_.node(other).type.kind == VType::Bool && xt->kind == TermKind::Int && (xt->ival == 0 || xt->ival == 1))
-        x = dag_.constBool(xt->ival == 1);
-    };
-    coerce(a, k[2], b);
-    coerce(b, k[3], a);
-    if (dag_.node(a).type.kind != dag_.node(b).type.kind) {
-      diags_.error(t->loc, fmt::format("the branches of 'if' differ in type: {} and {}", typeName(a), typeName(b)),
-                   callChain_);
-      return kNoNode;
+    case RexOp::Eq:
+    case RexOp::Ne:
+    case RexOp::Lt:
+    case RexOp::Le:
+    case RexOp::Gt:
+    case RexOp::Ge: {
+      const bool ordered = code != RexOp::Eq && code != RexOp::Ne;
+      NodeId a = lower(k[1]), b = lower(k[2]);
+      if (a == kNoNode || b == kNoNode) return kNoNode;
+      coerce(a, k[1], b);
+      coerce(b, k[2], a);
+      VType ka = dag_.node(a).type.kind, kb = dag_.node(b).type.kind;
+      if (ka != kb) {
+        diags_.error(t->loc, fmt::format("'{}' compares {} with {}", op, typeName(a), typeName(b)), chainNotes());
+        return kNoNode;
+      }
+      if (ordered && ka != VType::Int) {
+        diags_.error(t->loc, fmt::format("'{}' orders integers only; its operands here are {}", op, typeName(a)),
+                     chainNotes());
+        return kNoNode;
+      }
+      switch (code) {
+        case RexOp::Eq: return make(t, Op::Eq, {a, b});
+        case RexOp::Ne: return make(t, Op::Ne, {a, b});
+        case RexOp::Lt: return make(t, Op::Lt, {a, b});
+        case RexOp::Le: return make(t, Op::Le, {a, b});
+        case RexOp::Gt: return make(t, Op::Lt, {b, a});
+        default: return make(t, Op::Le, {b, a});
+      }
     }
-    return make(t, Op::Mux, {c, a, b});
+    case RexOp::And:
+    case RexOp::Or: {
+      auto v = bools(1);
+      for (NodeId n : v)
+        if (n == kNoNode) return kNoNode;
+      return code == RexOp::And ? dag_.mkAnd(std::move(v)) : dag_.mkOr(std::move(v));
+    }
+    case RexOp::Not: return make(t, Op::Not, bools(1));
+    case RexOp::Xor: return make(t, Op::Xor, bools(1));
+    case RexOp::If: {
+      NodeId c = lowerBool(k[1]);
+      NodeId a = lower(k[2]), b = lower(k[3]);
+      if (c == kNoNode || a == kNoNode || b == kNoNode) return kNoNode;
+      coerce(a, k[2], b);
+      coerce(b, k[3], a);
+      if (dag_.node(a).type.kind != dag_.node(b).type.kind) {
+        diags_.error(t->loc, fmt::format("the branches of 'if' differ in type: {} and {}", typeName(a), typeName(b)),
+                     chainNotes());
+        return kNoNode;
+      }
+      return make(t, Op::Mux, {c, a, b});
+    }
+    case RexOp::Call: break;
   }
   return call(t);
 }
@@ -223,13 +254,13 @@ NodeId RexLowering::call(const Term* t) {
   const std::string& name = t->head();
   auto it = mod_.rexdefs.find(name);
   if (it == mod_.rexdefs.end()) {
-    diags_.error(t->loc, fmt::format("unknown function '{}'", name), callChain_);
+    diags_.error(t->loc, fmt::format("unknown function '{}'", name), chainNotes());
     return kNoNode;
   }
-  if (static_cast<int>(callChain_.size()) >= kMaxRexDepth) {
+  if (static_cast<int>(calls_.size()) >= kMaxRexDepth) {
     diags_.error(t->loc, fmt::format("defrex expansion deeper than {} calls (a function that calls itself without end?)",
                                      kMaxRexDepth),
-                 {callChain_.end() - std::min<ptrdiff_t>(3, static_cast<ptrdiff_t>(callChain_.size())), callChain_.end()});
+                 chainNotes(3));
     return kNoNode;
   }
   const size_t argc = t->kids.size() - 1;
@@ -249,16 +280,15 @@ NodeId RexLowering::call(const Term* t) {
       if (terms_.takeOverflowReport())
         diags_.error(t->loc, fmt::format("the expansion of '{}' grows past {} levels of nesting or {} nodes", name,
                                          kMaxTermDepth, kMaxTermSize),
-                     callChain_);
+                     chainNotes());
       return kNoNode;
     }
-    callChain_.push_back({t->loc, fmt::format("in the expansion of '{}' by the function '{}' defined here",
-                                              toString(t), d.headText)});
+    calls_.push_back({t, &d});
     NodeId n = lower(body);
-    callChain_.pop_back();
+    calls_.pop_back();
     return n;
   }
-  std::vector<std::pair<Loc, std::string>> notes = callChain_;
+  std::vector<std::pair<Loc, std::string>> notes = chainNotes();
   for (const RexDef& d : it->second) notes.push_back({d.loc, fmt::format("candidate: {}", d.headText)});
   diags_.error(t->loc, fmt::format("no definition of '{}' matches the call '{}'", name, toString(t)), notes);
   return kNoNode;

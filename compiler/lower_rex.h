@@ -36,6 +36,10 @@ private:
   std::string typeName(NodeId n) const;
   bool expectKind(const Term* at, NodeId n, VType kind, const char* what, const std::string* op = nullptr);
 
+  // The built-in operators, by their interned names (the head symbol's address).
+  enum class RexOp { Add, Sub, Mul, Abs, Min, Max, BitAnd, BitOr, BitXor, BitNot, Shl, Shr,
+                     Eq, Ne, Lt, Le, Gt, Ge, And, Or, Not, Xor, If, Call };
+
   const Module& mod_;
   ExprDag& dag_;
   TermArena& terms_;
@@ -44,8 +48,19 @@ private:
   absl::flat_hash_map<const Term*, NodeId> byPtr_;
   absl::flat_hash_map<const Term*, NodeId, TermHash, TermEq> byValue_;
   std::unordered_map<std::string, Loc> stringLocs_;
-  std::vector<std::pair<Loc, std::string>> callChain_;  // defrex expansions in progress
-  int nesting_ = 0;                                      // lower() calls in progress
+  // The defrex expansions in progress, outermost first. Their notes are made
+  // only for a message: formatting every call's text as it was expanded was a
+  // tenth of a reduction with many defrex calls.
+  struct Call {
+    const Term* call;
+    const RexDef* def;
+  };
+  std::vector<Call> calls_;
+  std::vector<std::pair<Loc, std::string>> chainNotes(size_t last = SIZE_MAX) const;
+  absl::flat_hash_map<const std::string*, RexOp> ops_;
+  const std::string* trueName_ = nullptr;
+  const std::string* falseName_ = nullptr;
+  int nesting_ = 0;  // lower() calls in progress
   bool nestingReported_ = false;
 };
 

@@ -523,43 +523,52 @@ private:
 
   Res eval(const Term* g, Env env) {
     NestGuard nest(evalNesting_);
-    if (evalNesting_ > kMaxGoalNesting) {
-      diags_.error(g->loc, fmt::format("goals nested deeper than {} levels in the reduction", kMaxGoalNesting),
-                   chainNotes());
-      throw LimitError{};
-    }
+    if (evalNesting_ > kMaxGoalNesting) nestedTooDeep(g);
     const Form f = formOf(g);
     if (f == Form::Do) return evalDo(g, env);
     if (f == Form::And) return evalAnd(g, env);
-    if (f == Form::Or) {
-      ResBuilder out;
-      for (size_t i = 1; i < g->size(); ++i) {
-        Res p = eval(g->kids[i], env);
-        checkSize(out.size + p.size(), g);
-        out.add(std::move(p));
-      }
-      return out.done();
-    }
+    if (f == Form::Or) return evalOr(g, env);
     if (f == Form::Not) {
       const Term* n = negate(g->kids[1], g->loc);
       return n ? eval(n, env) : Res{};
     }
     if (f == Form::If) return evalIf(g, env);
     if (f == Form::Ach || f == Form::Maint) return evalGoal(g, env);
-    if (f == Form::Prio) return evalPrio(g, std::vector<const Term*>(g->kids.begin() + 1, g->kids.end()), env);
-    if (f == Form::PrioAnd) {
-      // (prio (and G1 .. Gn) (and G1 .. Gn-1) .. G1), each and folded left
-      std::vector<const Term*> alts;
-      for (size_t n = g->size() - 1; n >= 1; --n) {
-        const Term* acc = g->kids[1];
-        for (size_t i = 2; i <= n; ++i) acc = mk({terms_.sym("and", g->loc), acc, g->kids[i]}, g->loc);
-        alts.push_back(acc);
-      }
-      return evalPrio(g, alts, env);
-    }
+    if (f == Form::Prio) return evalPrio(g, {g->kids.begin() + 1, g->kids.end()}, env);
+    if (f == Form::PrioAnd) return evalPrioAnd(g, env);
     if (f == Form::Empty) return {};
     diags_.error(g->loc, fmt::format("internal: unknown goal form '{}'", g->head()));
     return {};
+  }
+  // eval() is on the stack twice per rule application, so every form with
+  // locals of its own has a function of its own: a deep derivation's stack is
+  // the sum of these frames (under AddressSanitizer, several times larger).
+
+  [[noreturn]] void nestedTooDeep(const Term* g) {
+    diags_.error(g->loc, fmt::format("goals nested deeper than {} levels in the reduction", kMaxGoalNesting),
+                 chainNotes());
+    throw LimitError{};
+  }
+
+  Res evalOr(const Term* g, Env env) {
+    ResBuilder out;
+    for (size_t i = 1; i < g->size(); ++i) {
+      Res p = eval(g->kids[i], env);
+      checkSize(out.size + p.size(), g);
+      out.add(std::move(p));
+    }
+    return out.done();
+  }
+
+  Res evalPrioAnd(const Term* g, Env env) {
+    // (prio (and G1 .. Gn) (and G1 .. Gn-1) .. G1), each and folded left
+    std::vector<const Term*> alts;
+    for (size_t n = g->size() - 1; n >= 1; --n) {
+      const Term* acc = g->kids[1];
+      for (size_t i = 2; i <= n; ++i) acc = mk({terms_.sym("and", g->loc), acc, g->kids[i]}, g->loc);
+      alts.push_back(acc);
+    }
+    return evalPrio(g, alts, env);
   }
 
   Res evalDo(const Term* g, Env env) {
@@ -912,35 +921,37 @@ private:
     if (!matched) diags_.warning(g->loc, fmt::format("no rule matches the goal '{}'", shortText(rg)), chainNotes());
     Res res = out.done();
     if (res.size() == 0) prog_->emptyGoals.push_back({goalText(rg), g->loc, !matched});
-    if (rg->ground) {
-      // Nothing outside can bind a variable made inside a ground goal's
-      // reduction, so its pairs are closed over their own bindings and memoized.
-      // A pair without bindings is closed already (subst and resolve are the
-      // identity): a result without any is memoized as it is, a large one in
-      // O(1). Deep chains of ground goals are all such.
-      if (res.anyEnv()) {
-        Pairs ps = take(std::move(res));
-        for (RawPair& p : ps) {
-          if (!p.env) continue;
-          p.cond = subst(p.cond, p.env);
-          p.act = resolveActs(p.act, p.env);
-          if (p.origin->goal && !p.origin->goal->ground) {
-            p.origin =
-                origins_.make(OriginRec{terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
-          }
-          p.env = nullptr;
+    if (rg->ground) return memoize(g, rg, std::move(res), env);
+    return res;
+  }
+  // Nothing outside can bind a variable made inside a ground goal's reduction,
+  // so its pairs are closed over their own bindings and memoized. A pair
+  // without bindings is closed already (subst and resolve are the identity): a
+  // result without any is memoized as it is, a large one in O(1). Deep chains
+  // of ground goals are all such.
+  Res memoize(const Term* g, const Term* rg, Res res, Env env) {
+    if (res.anyEnv()) {
+      Pairs ps = take(std::move(res));
+      for (RawPair& p : ps) {
+        if (!p.env) continue;
+        p.cond = subst(p.cond, p.env);
+        p.act = resolveActs(p.act, p.env);
+        if (p.origin->goal && !p.origin->goal->ground) {
+          p.origin =
+              origins_.make(OriginRec{terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
         }
-        res = Res{std::move(ps), nullptr};
+        p.env = nullptr;
       }
-      checkGrowth(g->loc, "a goal", g);
-      if (!res.seq && res.pairs.size() > kEager) res = Res{{}, std::move(res).toSeq()};
-      if (res.seq) {
-        memo_.emplace(rg, Res{{}, res.seq});
-        return memoHit(res, env);
-      }
-      memo_.emplace(rg, res);  // a copy of at most kEager pairs
-      for (RawPair& p : res.pairs) p.env = env;
+      res = Res{std::move(ps), nullptr};
     }
+    checkGrowth(g->loc, "a goal", g);
+    if (!res.seq && res.pairs.size() > kEager) res = Res{{}, std::move(res).toSeq()};
+    if (res.seq) {
+      memo_.emplace(rg, Res{{}, res.seq});
+      return memoHit(res, env);
+    }
+    memo_.emplace(rg, res);  // a copy of at most kEager pairs
+    for (RawPair& p : res.pairs) p.env = env;
     return res;
   }
   // A memoized (closed) result handed to a caller under env: its pairs carry
