@@ -32,7 +32,7 @@ trap 'rm -rf "$tmp"' EXIT
 field() { sed -n "s/.*\b$1=\([^ ]*\).*/\1/p" <<<"$2"; }
 
 rows=""
-declare -A red cpu pairs user sys
+declare -A red cpu pairs user sys mem
 for kind in bench-rules bench-deep bench-wide; do
   for n in $SIZES; do
     f=$tmp/$kind-$n.gapps
@@ -44,7 +44,7 @@ for kind in bench-rules bench-deep bench-wide; do
     rss=$(/usr/bin/time -v "$bench" "$f" --runs 1 2>&1 >/dev/null | sed -n 's/.*Maximum resident set size (kbytes): //p')
     p=$(field pairs "$line"); r=$(field reduce_s "$line"); c=$(field reduce_cpu_s "$line")
     fe=$(field frontend_s "$line"); tc=$(field total_cpu_s "$line"); rules=$(field rules "$line")
-    red[$kind,$n]=$r; cpu[$kind,$n]=$c; pairs[$kind,$n]=$p
+    red[$kind,$n]=$r; cpu[$kind,$n]=$c; pairs[$kind,$n]=$p; mem[$kind,$n]=$((rss / 1024))
     user[$kind,$n]=$(field reduce_user_s "$line"); sys[$kind,$n]=$(field reduce_sys_s "$line")
     us=$(awk -v c="$c" -v p="$p" 'BEGIN { printf "%.2f", c * 1e6 / p }')
     rows+="| $kind | $n | $rules | $p | $fe | $r | $c | ${user[$kind,$n]} | ${sys[$kind,$n]} | $us | $tc | $((rss / 1024)) |"$'\n'
@@ -73,6 +73,16 @@ for kind in bench-rules bench-deep bench-wide; do
   done
 done
 
+# The peak memory of the kinds at a size, as "lo-hi MiB".
+memrange() {
+  for kind in bench-rules bench-deep bench-wide; do echo "${mem[$kind,$1]}"; done |
+    sort -n | awk 'NR == 1 { lo = $1 } { hi = $1 } END { printf "%d-%d MiB", lo, hi }'
+}
+set -- $SIZES
+big=${!#}
+mid=$big
+[ $# -ge 2 ] && mid=${@:$#-1:1}
+
 irrows=""
 if command -v valgrind >/dev/null; then
   for kind in bench-rules bench-deep bench-wide; do
@@ -99,7 +109,7 @@ fi
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   printf "%s" "$rows"
   echo
-  echo "Growth across each 10x step (reduction time; 10 is linear), of the CPU time and of its user part. The system part is the kernel's first touch of the memory (zeroing the huge pages the arenas ask for), 0.1 s to 1 s for the same 100,000-pair run on this shared machine, so the CPU ratio across 10,000 -> 100,000 moves with it (the kernel samples the split at its clock tick: it means little below 10,000 pairs). The instruction counts below grow linearly; the times grow faster from 10,000 to 100,000 pairs, where the working set (90 MiB to 830 MiB) leaves the caches and each hash-table probe and arena access costs more. Times at 1,000 pairs are dominated by fixed costs:"
+  echo "Growth across each 10x step (reduction time; 10 is linear), of the CPU time and of its user part. The system part is the kernel's first touch of the memory (zeroing the huge pages the arenas ask for), 0.1 s to 1 s for the same 100,000-pair run on this shared machine, so the CPU ratio across 10,000 -> 100,000 moves with it (the kernel samples the split at its clock tick: it means little below 10,000 pairs). The instruction counts below grow linearly; the times grow faster from 10,000 to 100,000 pairs, where the working set ($(memrange "$mid") to $(memrange "$big")) leaves the caches and each hash-table probe and arena access costs more. Times at 1,000 pairs are dominated by fixed costs:"
   echo
   echo "| kind | pairs | pairs ratio | CPU time ratio | user time ratio |"
   echo "|---|---|---|---|---|"
