@@ -234,6 +234,7 @@ public:
     for (size_t i = 0; i < kFormCount; ++i) formNames_[i] = terms_.intern(kFormText[i]);
     maintName_ = formNames_[static_cast<size_t>(Form::Maint)];
     terms_.enableGrowthChecks();  // from here on terms are built by substitution: term.h
+    for (const FieldDecl& f : mod_.fields) fieldTypes_.push_back(f.type.valueType());
     buildRuleIndex();
   }
 
@@ -1087,7 +1088,7 @@ private:
       return kNoNode;
     }
     if (vt.kind == VType::Int) {
-      ValueType ft = f.type.valueType();
+      const ValueType& ft = fieldTypes_[field];
       // The message is a function of (r, field): a term shared by many pairs
       // (a memoized goal's action, a cross product's copies) is formatted once,
       // not once per pair only for the engine to drop the duplicate.
@@ -1273,6 +1274,7 @@ private:
   int evalNesting_ = 0;
   absl::flat_hash_map<const Term*, std::pair<std::string, std::string>> originText_;  // goal -> (text, head)
   absl::flat_hash_set<std::pair<const Term*, size_t>> fitWarned_;  // (value, field) warned of in lowerAction
+  std::vector<ValueType> fieldTypes_;  // each field's range, made once (lowerAction asks per pair and field)
   std::vector<NodeId> opsStack_;  // collectAnd's operands, a stack of nested lowerings
   std::vector<MergeSeen> mergeSeen_ = std::vector<MergeSeen>(kMergeSeen);
   std::unordered_map<PatKey, std::vector<size_t>, PatKeyHash> ruleIndex_;  // pattern key -> candidate rules
