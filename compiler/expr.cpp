@@ -128,7 +128,12 @@ NodeId ExprDag::addInput(ValueType t) {
   return intern(std::move(n));
 }
 
-NodeId ExprDag::constInt(i128 v) { return intern(Node{Op::Const, ValueType::range(v, v), {}, v}); }
+NodeId ExprDag::constInt(i128 v) {
+  // Looked up before its type is made (the widths of v, several 128-bit steps):
+  // most requests are for a constant made already. An int's key has no operand (intern).
+  if (NodeId n = lookup(Op::Const, nullptr, 0, v); n != kNoNode) return n;
+  return intern(Node{Op::Const, ValueType::range(v, v), {}, v});
+}
 NodeId ExprDag::constBool(bool b) { return intern(Node{Op::Const, ValueType::boolean(), {}, b ? 1 : 0}); }
 NodeId ExprDag::constStr(const std::string& s) {
   auto it = stringIds_.find(s);
