@@ -736,13 +736,16 @@ private:
         const size_t i = static_cast<size_t>(__builtin_ctzll(m));
         buf[i] = q.act[i];
       }
+      // The result equals a side that sets every field set (the masks) and
+      // whose values the merges kept: ⊥ is nullptr, so the other fields agree.
+      bool likeP = (q.set & ~p.set) == 0;
+      bool likeQ = (p.set & ~q.set) == 0;
       for (uint64_t m = q.set & p.set; m; m &= m - 1) {
         const size_t i = static_cast<size_t>(__builtin_ctzll(m));
         if (!mergeField(i, p.act[i], q.act[i], orig, r, buf[i])) return false;
+        likeP = likeP && buf[i] == p.act[i];
+        likeQ = likeQ && buf[i] == q.act[i];
       }
-      // (Only a side that sets every field set can equal the result.)
-      const bool likeP = (r.set & ~p.set) == 0 && std::equal(buf, buf + nf, p.act);
-      const bool likeQ = !likeP && (r.set & ~q.set) == 0 && std::equal(buf, buf + nf, q.act);
       r.act = likeP ? p.act : likeQ ? q.act : actArena_.copy(buf, nf);
       return true;
     }
