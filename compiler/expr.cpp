@@ -98,10 +98,11 @@ NodeId ExprDag::intern(Node&& n) {
   NodeId tag = n.type.kind == VType::Bool ? kTagBool : kTagStr;
   KeyView view{n.op, n.args.data(), n.args.size(), n.value};
   if (n.op == Op::Const) view = {n.op, &tag, n.type.kind == VType::Int ? size_t{0} : size_t{1}, n.value};
-  auto it = table_.find(view);
-  if (it != table_.end()) return it->second;
-  NodeId id = static_cast<NodeId>(nodes_.size());
-  table_.emplace(Key{view.op, std::vector<NodeId>(view.args, view.args + view.n), view.value}, id);
+  // One probe: the key is made from the view only if it is new (a find, then
+  // an emplace, hashed every operand of every new node twice).
+  const NodeId id = static_cast<NodeId>(nodes_.size());
+  auto [it, inserted] = table_.try_emplace(view, id);
+  if (!inserted) return it->second;
   nodes_.push_back(std::move(n));
   // Complements are paired when the second of the two is made, so that
   // complementOf() is an array lookup: the simplifier asks it of every conjunct

@@ -115,6 +115,7 @@ private:
     i128 value;
   };
   struct Key {
+    explicit Key(const KeyView& v) : op(v.op), args(v.args, v.args + v.n), value(v.value) {}
     Op op;
     std::vector<NodeId> args;
     i128 value;
