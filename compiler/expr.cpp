@@ -104,6 +104,9 @@ NodeId ExprDag::intern(Node&& n) {
   auto [it, inserted] = table_.try_emplace(view, id);
   if (!inserted) return it->second;
   nodes_.push_back(std::move(n));
+  const Node& made = nodes_.back();
+  ops_.push_back(made.op);
+  if (made.op == Op::Const && made.type.kind == VType::Bool) (made.value == 1 ? trueId_ : falseId_) = id;
   // Complements are paired when the second of the two is made, so that
   // complementOf() is an array lookup: the simplifier asks it of every conjunct
   // of every condition (10^7 times for 100,000 pairs of 100 conjuncts).
@@ -233,9 +236,8 @@ NodeId ExprDag::makeBoolNary(Op op, std::vector<NodeId> args) {
     return true;
   };
   for (NodeId a : args) {
-    const Node& n = nodes_[a];
-    if (n.op == op && flat.size() + n.args.size() <= kFlatten) {
-      for (NodeId b : n.args)
+    if (ops_[static_cast<size_t>(a)] == op && flat.size() + nodes_[a].args.size() <= kFlatten) {
+      for (NodeId b : nodes_[a].args)
         if (!push(b)) return constBool(!isAnd);
     } else if (!push(a)) {
       return constBool(!isAnd);

@@ -82,8 +82,10 @@ public:
   const Node& node(NodeId id) const { return nodes_[id]; }
   size_t size() const { return nodes_.size(); }
   bool isConst(NodeId id) const { return nodes_[id].op == Op::Const; }
-  bool isTrue(NodeId id) const { return isConst(id) && nodes_[id].type.kind == VType::Bool && nodes_[id].value == 1; }
-  bool isFalse(NodeId id) const { return isConst(id) && nodes_[id].type.kind == VType::Bool && nodes_[id].value == 0; }
+  // The constants true and false are one node each (hash-consing): an id compare,
+  // not a load of the node, as the simplifier asks it of every conjunct.
+  bool isTrue(NodeId id) const { return id == trueId_ && id != kNoNode; }
+  bool isFalse(NodeId id) const { return id == falseId_ && id != kNoNode; }
   int inputCount() const { return inputs_; }
 
   const std::string& stringOf(i128 id) const { return strings_[static_cast<size_t>(id)]; }
@@ -138,6 +140,8 @@ private:
   std::vector<Node> nodes_;
   std::vector<NodeId> complement_;  // per node: its complement, if made (complementOf)
   std::vector<uint32_t> mark_;      // per node: makeBoolNary's stamp when an operand
+  std::vector<Op> ops_;             // per node: its op, packed (makeBoolNary reads it per operand)
+  NodeId trueId_ = kNoNode, falseId_ = kNoNode;
   uint32_t stamp_ = 0;
   absl::flat_hash_map<Key, NodeId, KeyHash, KeyEq> table_;
   std::vector<std::string> strings_;
