@@ -109,7 +109,7 @@ fi
   echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
   printf "%s" "$rows"
   echo
-  echo "Growth across each 10x step (reduction time; 10 is linear), of the CPU time and of its user part. The system part is the kernel's first touch of the memory (zeroing the huge pages the arenas ask for), 0.1 s to 1 s for the same 100,000-pair run on this shared machine, so the CPU ratio across 10,000 -> 100,000 moves with it (the kernel samples the split at its clock tick: it means little below 10,000 pairs). The instruction counts below grow linearly; the times grow faster from 10,000 to 100,000 pairs, where the working set ($(memrange "$mid") to $(memrange "$big")) leaves the caches and each hash-table probe and arena access costs more. Times at 1,000 pairs are dominated by fixed costs:"
+  echo "Growth across each 10x step (reduction time; 10 is linear), of the CPU time and of its user part. The system part is the kernel's first touch of the memory (zeroing the huge pages the arenas ask for), 0.1 s to 1 s for the same 100,000-pair run on this shared machine, so the CPU ratio across 10,000 -> 100,000 moves with it (the kernel samples the split at its clock tick: it means little below 10,000 pairs). The instruction counts below grow linearly; the times can grow faster from 10,000 to 100,000 pairs, where the working set ($(memrange "$mid") to $(memrange "$big")) leaves the caches and each hash-table probe and arena access costs more. Times at 1,000 pairs are dominated by fixed costs:"
   echo
   echo "| kind | pairs | pairs ratio | CPU time ratio | user time ratio |"
   echo "|---|---|---|---|---|"
