@@ -71,11 +71,6 @@ NodeId RexLowering::make(const Term* at, Op op, std::vector<NodeId> args, int k)
 }
 
 NodeId RexLowering::lower(const Term* t) {
-  // An integer is its constant node, itself a hash-consed lookup: caching it by
-  // address too cost a miss and an insert for every literal of the source
-  // (most terms a merge or an action lowers), for nothing. (At the nesting
-  // limit the path below reports it, as for any other term.)
-  if (t->kind == TermKind::Int && nesting_ < kMaxRexNesting) return dag_.constInt(t->ival);
   auto p = byPtr_.find(t);
   if (p != byPtr_.end()) return p->second;
   NodeId n;

@@ -318,6 +318,30 @@ TEST(Sequences, MaterializedWherePairsAreNeeded) {
             cat(chainPairs(0, "", "2"), chainPairs(30, "p", "2")));
 }
 
+// A pair's condition is one flat conjunction of every enclosing condition and
+// its own, simplified as one `and`, whether or not the goals above it were
+// memoized and used before (docs/language.md): here 65 conjuncts, past the
+// 64 to which the DAG flattens nested ands.
+TEST(Sequences, AConditionIsOneConjunctionHoweverItsGoalsWereMemoized) {
+  std::string big = "(defgoalr (ach big) (or";
+  for (int k = 1; k <= 33; ++k) big += " (do a " + std::to_string(k) + ")";
+  std::string deep = "(defgoalr (ach deep) ";
+  for (int k = 1; k <= 64; ++k) deep += "(if (> x " + std::to_string(k) + ") ";
+  deep += "(ach big)" + std::string(64, ')') + ")\n";
+  std::string under = "(and";
+  for (int k = 1; k <= 64; ++k) under += " (< " + std::to_string(k) + " x)";
+  auto pairsUnder = [](const std::string& cond) {
+    Strings v;
+    for (int k = 1; k <= 33; ++k) v.push_back(cond + ")" + " -> " + std::to_string(k) + " _ _");
+    return v;
+  };
+  const std::string rules = big + "))\n" + deep;
+  EXPECT_EQ(reduceOk(prog(rules + "(top-goal (or (ach deep) (if q (ach deep))))")),
+            cat(pairsUnder(under), pairsUnder("(and q" + under.substr(4))));
+  // The second use contradicts (< 5 x): all its pairs are dropped.
+  EXPECT_EQ(reduceOk(prog(rules + "(top-goal (or (ach deep) (if (<= x 5) (ach deep))))")), pairsUnder(under));
+}
+
 TEST(Memo, RepeatedSubgoalGivesTheSamePairs) {
   auto v = reduceOk(prog(R"(
     (defgoalr (ach sub) (if p (do a 1) (do a 2)))
