@@ -28,7 +28,7 @@
 //
 // Cost: linear in the pairs produced times the depth of their derivations, paid
 // once at the end (a pair's condition has a conjunct per enclosing `if`): a
-// goal's pairs are a shared sequence (Res, SeqNode) that `or`, `if` and a
+// large result is a shared sequence (Res, SeqNode) that `or`, `if` and a
 // goal's rules extend in O(1) however many pairs it holds. Ground ach/maint
 // goals are memoized; conditions are shared trees, so a cross product costs
 // O(1) per pair plus one term per field.
