@@ -30,6 +30,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 field() { sed -n "s/.*\b$1=\([^ ]*\).*/\1/p" <<<"$2"; }
+ratio() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", b / a }'; }  # b / a, one decimal
 
 rows=""
 declare -A red cpu pairs user sys mem
@@ -47,7 +48,7 @@ for kind in bench-rules bench-deep bench-wide; do
     red[$kind,$n]=$r; cpu[$kind,$n]=$c; pairs[$kind,$n]=$p; mem[$kind,$n]=$((rss / 1024))
     user[$kind,$n]=$(field reduce_user_s "$line"); sys[$kind,$n]=$(field reduce_sys_s "$line")
     us=$(awk -v c="$c" -v p="$p" 'BEGIN { printf "%.2f", c * 1e6 / p }')
-    rows+="| $kind | $n | $rules | $p | $fe | $r | $c | ${user[$kind,$n]} | ${sys[$kind,$n]} | $us | $tc | $((rss / 1024)) |"$'\n'
+    rows+="| $kind | $n | $rules | $p | $fe | $r | $c | ${user[$kind,$n]} | ${sys[$kind,$n]} | $us | $tc | ${mem[$kind,$n]} |"$'\n'
     echo "reduce.bench: $kind size $n: $line rss_kb=$rss" >&2
   done
 done
@@ -60,7 +61,7 @@ for kind in bench-rules bench-deep bench-wide; do
   prev=""
   for n in $SIZES; do
     if [ -n "$prev" ]; then
-      ratios+="| $kind | ${pairs[$kind,$prev]} -> ${pairs[$kind,$n]} | $(awk -v a="${pairs[$kind,$prev]}" -v b="${pairs[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') | $(awk -v a="${cpu[$kind,$prev]}" -v b="${cpu[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') | $(awk -v a="${user[$kind,$prev]}" -v b="${user[$kind,$n]}" 'BEGIN { printf "%.1f", b / a }') |"$'\n'
+      ratios+="| $kind | ${pairs[$kind,$prev]} -> ${pairs[$kind,$n]} | $(ratio "${pairs[$kind,$prev]}" "${pairs[$kind,$n]}") | $(ratio "${cpu[$kind,$prev]}" "${cpu[$kind,$n]}") | $(ratio "${user[$kind,$prev]}" "${user[$kind,$n]}") |"$'\n'
     fi
     prev=$n
   done
@@ -93,9 +94,9 @@ if command -v valgrind >/dev/null; then
       irv=$(valgrind --tool=callgrind --toggle-collect='gapps::reduce(*' --callgrind-out-file="$tmp/cg.out" \
         "$bench" "$f" --runs 1 2>&1 | sed -n 's/.*I *refs: *//p' | tr -d ,)
       p=$("$bench" "$f" --runs 1 | sed -n 's/.*pairs=\([0-9]*\).*/\1/p')
-      ratio=""
-      [ -n "$prev" ] && ratio=$(awk -v a="$prev" -v b="$irv" 'BEGIN { printf "%.1f", b / a }')
-      irrows+="| $kind | $n | $p | $irv | $(awk -v i="$irv" -v p="$p" 'BEGIN { printf "%.0f", i / p }') | $ratio |"$'\n'
+      irratio=""
+      [ -n "$prev" ] && irratio=$(ratio "$prev" "$irv")
+      irrows+="| $kind | $n | $p | $irv | $(awk -v i="$irv" -v p="$p" 'BEGIN { printf "%.0f", i / p }') | $irratio |"$'\n'
       prev=$irv
     done
   done

@@ -124,6 +124,10 @@ struct SeqNode {
   const RawPair* leafPairs() const { return size == 1 ? &one : pairs.data(); }
 };
 
+bool anyEnv(const Pairs& ps) {
+  return std::any_of(ps.begin(), ps.end(), [](const RawPair& p) { return p.env != nullptr; });
+}
+
 Seq leafSeq(const RawPair& p) {
   auto n = std::make_shared<SeqNode>();
   n->size = 1;
@@ -136,28 +140,26 @@ Seq leafSeq(Pairs ps) {
   if (ps.size() == 1) return leafSeq(ps[0]);
   auto n = std::make_shared<SeqNode>();
   n->size = ps.size();
-  for (const RawPair& p : ps) n->anyEnv = n->anyEnv || p.env;
+  n->anyEnv = anyEnv(ps);
   n->pairs = std::move(ps);
   return n;
 }
 
 // What eval returns: a small result as a vector of its own (eager: a vector
 // is one allocation, a sequence node one more, and most results are small), a
-// large one as a sequence (lazy). A cross product's result is a vector of any size, as it is made pair
-// by pair; it becomes a sequence when something is joined to it.
+// large one as a sequence (lazy). A cross product's result is a vector of any
+// size, as it is made pair by pair; it becomes a sequence when something is
+// joined to it.
 constexpr size_t kEager = 32;  // pairs: copying these at each level is O(1)
 struct Res {
   Pairs pairs;  // eager
   Seq seq;      // lazy; pairs is empty then
   size_t size() const { return seq ? seq->size : pairs.size(); }
-  bool anyEnv() const {
-    if (seq) return seq->anyEnv;
-    return std::any_of(pairs.begin(), pairs.end(), [](const RawPair& p) { return p.env != nullptr; });
-  }
+  bool anyEnv() const { return seq ? seq->anyEnv : gapps::anyEnv(pairs); }
   Seq toSeq() && { return seq ? std::move(seq) : leafSeq(std::move(pairs)); }
 };
 
-// The pairs of a result: a vector or Leaf in place, or `tmp` filled by materialize.
+// The pairs of a result in a row (Reducer::view).
 struct PairSpan {
   const RawPair* data = nullptr;
   size_t n = 0;
@@ -434,12 +436,13 @@ private:
     return out;
   }
   Pairs take(Res r) { return r.seq ? materialize(r.seq) : std::move(r.pairs); }
-  // A vector's or Leaf's pairs in place (no copy), else materialized into tmp.
-  PairSpan view(const Res& r, Pairs& tmp) {
+  // The pairs of r in a row, valid while r is: a vector's or a Leaf's in place
+  // (no copy: most operands of a cross product), any other sequence
+  // materialized into r first.
+  PairSpan view(Res& r) {
+    if (r.seq && r.seq->kind != SeqNode::Leaf) r = Res{materialize(r.seq), nullptr};
     if (!r.seq) return {r.pairs.data(), r.pairs.size()};
-    if (r.seq->kind == SeqNode::Leaf) return {r.seq->leafPairs(), r.seq->size};
-    tmp = materialize(r.seq);
-    return {tmp.data(), tmp.size()};
+    return {r.seq->leafPairs(), r.seq->size};
   }
 
   const OriginRec* origin(Loc formLoc) {
@@ -633,9 +636,8 @@ private:
     Pairs out;
     const CondNode* guards = trueNode_;
     for (size_t i = 0; i < alts.size(); ++i) {
-      Pairs tmp;
-      const Res ps = eval(alts[i], env);  // p points into it
-      const PairSpan p = view(ps, tmp);
+      Res ps = eval(alts[i], env);  // p points into it
+      const PairSpan p = view(ps);
       std::vector<const CondNode*> dom;
       if (i + 1 < alts.size())
         for (const RawPair& q : p) dom.push_back(subst(q.cond, q.env));
@@ -676,27 +678,23 @@ private:
       }
       if (any) return out.done();
     }
-    Pairs ta;
-    const Res sa = eval(A, env);  // pa points into it
-    const PairSpan pa = view(sa, ta);
+    Res sa = eval(A, env);  // pa points into it
+    const PairSpan pa = view(sa);
     Pairs out;
     // B is evaluated once per distinct binding environment of A's pairs. Most
     // often all share one, which needs no map (a map and a vector grown pair by
     // pair were three allocations per `and`).
-    bool haveB0 = false;
-    Res b0;
-    Pairs tb0;
+    std::optional<Res> b0;  // pb0 points into it
     PairSpan pb0;
     Env e0 = nullptr;
     absl::flat_hash_map<Env, Pairs> byEnv;  // the environments after the first
     const OriginRec* orig = origin(g->loc);
     for (const RawPair& p : pa) {
       PairSpan pb;  // valid until the next emplace (a flat map moves its values)
-      if (!haveB0) {
-        haveB0 = true;
+      if (!b0) {
         e0 = p.env;
         b0 = eval(B, p.env);
-        pb = pb0 = view(b0, tb0);
+        pb = pb0 = view(*b0);
         out.reserve(std::min<size_t>(pa.n * pb.n, 4096));  // most products keep most pairs
       } else if (p.env == e0) {
         pb = pb0;
@@ -950,13 +948,7 @@ private:
     }
     checkGrowth(g->loc, "a goal", g);
     if (!res.seq && res.pairs.size() > kEager) res = Res{{}, std::move(res).toSeq()};
-    if (res.seq) {
-      memo_.emplace(rg, Res{{}, res.seq});
-      return memoHit(res, env);
-    }
-    memo_.emplace(rg, res);  // a copy of at most kEager pairs
-    for (RawPair& p : res.pairs) p.env = env;
-    return res;
+    return memoHit(memo_.emplace(rg, std::move(res)).first->second, env);
   }
   // A memoized (closed) result handed to a caller under env: its pairs carry
   // env on, for what follows them in a cross product. O(1) for a large result
@@ -1104,9 +1096,9 @@ private:
     return n;
   }
 
-  // The text of a pair's goal. Pairs of a memoized goal share its (ground,
-  // resolved once) goal term, so its text is made once, not once per pair.
-  // Its text and its head (Origin::head), made once per goal term, not per pair.
+  // The text of a pair's goal and its head (Origin::head). Pairs of a memoized
+  // goal share its (ground, resolved once) goal term, so both are made once per
+  // goal term, not once per pair.
   const std::pair<std::string, std::string>& originText(const Term* goal) {
     auto it = originText_.find(goal);
     if (it == originText_.end()) it = originText_.emplace(goal, std::make_pair(goalText(goal), goalHead(goal))).first;
@@ -1117,15 +1109,15 @@ private:
     if (t->kind == TermKind::Int) return toString(t->ival);
     return t->name ? *t->name : std::string();
   }
-  static std::string goalHead(const Term* g) {
-    const std::string h = atomText(g);
-    if (g->isList() && g->size() > 1 && (h == "ach" || h == "maint")) return h + "_" + atomText(g->kids[1]);
-    if (g->isList() && g->size() > 1 && h == "and") {
+  std::string goalHead(const Term* g) const {
+    const Form f = formOf(g);
+    if ((f == Form::Ach || f == Form::Maint) && g->size() > 1) return g->head() + "_" + atomText(g->kids[1]);
+    if (f == Form::And && g->size() > 1) {
       std::string s;
       for (size_t i = 1; i < g->size(); ++i) s += (i > 1 ? "_and_" : "") + goalHead(g->kids[i]);
       return s;
     }
-    return h;
+    return atomText(g);
   }
 
   // The program: the pairs of the top goal's sequence in order, each lowered.

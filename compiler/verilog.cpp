@@ -621,10 +621,12 @@ private:
     // Depth: ceil(log2(N + 1)) <= ceil(log2(2N)) levels of 2:1 muxes for the data
     // and of ORs for sel_any.
     // Size: N muxes of W bits and N - 1 ORs, N*W + N - 1 cells, as the chain.
-    int depth = 0;
-    while ((static_cast<size_t>(1) << depth) < n + 1) ++depth;
-    int bound = 0;
-    while ((static_cast<size_t>(1) << bound) < 2 * n) ++bound;
+    auto ceilLog2 = [](size_t m) {
+      int k = 0;
+      while ((static_cast<size_t>(1) << k) < m) ++k;
+      return k;
+    };
+    const int depth = ceilLog2(n + 1), bound = ceilLog2(2 * n);
     s += fmt::format(
         "    // ---- selector `log`, generated: a tree of first-valid nodes over the N = {} pairs and\n"
         "    // the defaults, (v, d) = (v1 | v2, v1 ? d1 : d2), the left (earlier) pair winning; the\n"
