@@ -107,6 +107,10 @@ add_test(NAME cosim_testbench COMMAND ${CMAKE_SOURCE_DIR}/tests/cosim/testbench.
 set_tests_properties(cosim_rules cosim_corrupt cosim_random cosim_testbench PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
 # The Verilog backend: golden output of two examples; lint (3 tools x 2 selectors) of every example and generated programs.
 add_test(NAME verilog_golden COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/golden.sh $<TARGET_FILE:gapps>)
+# Names a user may choose that are Verilog keywords or look like the compiler's own wires.
+add_test(NAME verilog_names COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/names.sh $<TARGET_FILE:gapps>
+  ${CMAKE_BINARY_DIR}/cosim-cache)
+set_tests_properties(verilog_names PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 add_test(NAME verilog_lint COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/lint.sh $<TARGET_FILE:gapps> $<TARGET_FILE:gapps-gen>)
 # Synthesis and formal equivalence with yosys/nextpnr (tests/synth): about a minute each.
 foreach(t synth equiv)

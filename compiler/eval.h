@@ -52,7 +52,7 @@ private:
   // contiguous, not spread over the whole DAG. The common operations are
   // computed inline in one switch (exec) with exactly ExprDag::apply's
   // expressions; the rest (Kind::Apply: BitNot, whose value depends on its
-  // operand's type, and shifts of an amount outside [0, 127]) call
+  // k, and shifts of an amount outside [0, 127]) call
   // ExprDag::apply. Against one apply call per node (and a Step of 128 bytes
   // over values indexed by node id), computing every needed node this way ran
   // the evaluator alone about 3x faster (`gapps cosim --only evaluator`,

@@ -153,7 +153,7 @@ NodeId ExprDag::constStr(const std::string& s) {
 }
 
 i128 ExprDag::apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& /*resultType*/,
-                    const std::vector<ValueType>& argTypes) {
+                    const std::vector<ValueType>& /*argTypes*/) {
   switch (op) {
     case Op::Const:
     case Op::Input: return 0;
@@ -170,7 +170,9 @@ i128 ExprDag::apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& 
     case Op::BitOr: return a[0] | a[1];
     case Op::BitXor: return a[0] ^ a[1];
     case Op::BitNot:
-      return argTypes[0].isSigned ? -a[0] - 1 : pow2(argTypes[0].width) - 1 - a[0];
+      // k = 0: the exact -a-1; k = N > 0: 2^N-1-a, the complement within a (uint N)
+      // input's N bits (LANGUAGE.md, `bitnot`).
+      return k > 0 ? pow2(static_cast<int>(k)) - 1 - a[0] : -a[0] - 1;
     case Op::Eq: return a[0] == a[1];
     case Op::Ne: return a[0] != a[1];
     case Op::Lt: return a[0] < a[1];
@@ -333,8 +335,17 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
       break;
     }
     case Op::BitNot:
-      rt = t[0].isSigned ? ValueType::range(-t[0].hi - 1, -t[0].lo - 1)
-                         : ValueType::range(pow2(t[0].width) - 1 - t[0].hi, pow2(t[0].width) - 1 - t[0].lo);
+      if (k > 0) {
+        // The complement within N = k bits is exact only for an operand in [0, 2^N-1];
+        // the Rex lowering makes it for a (uint N) input alone.
+        if (k > 64 || t[0].lo < 0 || t[0].hi > pow2(k) - 1) {
+          *err = fmt::format("bitnot within {} bits of a value in [{}, {}]", k, toString(t[0].lo), toString(t[0].hi));
+          return kNoNode;
+        }
+        rt = ValueType::range(pow2(k) - 1 - t[0].hi, pow2(k) - 1 - t[0].lo);
+      } else {
+        rt = ValueType::range(-t[0].hi - 1, -t[0].lo - 1);
+      }
       break;
     case Op::Eq:
     case Op::Ne:
@@ -413,7 +424,7 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
     return constInt(r);
   }
   if (rt.kind == VType::Int && rt.lo == rt.hi) return constInt(rt.lo);
-  Node n{op, rt, std::move(args), (op == Op::Shl || op == Op::Shr) ? k : 0};
+  Node n{op, rt, std::move(args), (op == Op::Shl || op == Op::Shr || op == Op::BitNot) ? k : 0};
   return intern(std::move(n));
 }
 

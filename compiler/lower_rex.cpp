@@ -180,7 +180,20 @@ NodeId RexLowering::lowerUncached(const Term* t) {
     case RexOp::BitAnd: return fold(Op::BitAnd, ints(1));
     case RexOp::BitOr: return fold(Op::BitOr, ints(1));
     case RexOp::BitXor: return fold(Op::BitXor, ints(1));
-    case RexOp::BitNot: return make(t, Op::BitNot, ints(1));
+    case RexOp::BitNot: {
+      // LANGUAGE.md: the exact -a-1, except of an input declared (uint N), named
+      // directly or through a Rex parameter (substituted by now, so the operand
+      // term is the input's symbol), where it is 2^N-1-a: the operand's syntax
+      // decides, not its node, so (bitnot (+ x 0)) stays -x-1.
+      auto v = ints(1);
+      int width = 0;
+      if (k[1]->kind == TermKind::Sym)
+        if (int i = mod_.inputIndex(*k[1]->name); i >= 0) {
+          const TypeSpec& ts = mod_.inputs[static_cast<size_t>(i)].type;
+          if (ts.kind == VType::Int && !ts.isSigned) width = ts.width;
+        }
+      return make(t, Op::BitNot, v, width);
+    }
     case RexOp::Shl:
     case RexOp::Shr: {
       NodeId a = lower(k[1]);

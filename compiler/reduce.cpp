@@ -920,7 +920,9 @@ private:
       groundOnChain_.erase(rg);
     else
       onChain_.erase(key);
-    if (!matched) diags_.warning(g->loc, fmt::format("no rule matches the goal '{}'", shortText(rg)), chainNotes());
+    if (!matched)
+      diags_.report({Severity::Warning, g->loc, fmt::format("no rule matches the goal '{}'", shortText(rg)),
+                     chainNotes(), "a goal that no rule matches"});
     Res res = out.done();
     if (res.size() == 0) prog_->emptyGoals.push_back({goalText(rg), g->loc, !matched});
     if (rg->ground) return memoize(g, rg, std::move(res), env);
@@ -1088,10 +1090,12 @@ private:
       // (a memoized goal's action, a cross product's copies) is formatted once,
       // not once per pair only for the engine to drop the duplicate.
       if ((vt.lo < ft.lo || vt.hi > ft.hi) && fitWarned_.insert({r, field}).second)
-        diags_.warning(r->loc, fmt::format("the value '{}' in [{}, {}] does not fit field '{}' of type {}: it is "
-                                           "stored modulo 2^{}",
-                                           shortText(r), toString(vt.lo), toString(vt.hi), f.name, f.type.str(),
-                                           f.type.width));
+        diags_.report({Severity::Warning, r->loc,
+                       fmt::format("the value '{}' in [{}, {}] does not fit field '{}' of type {}: it is "
+                                   "stored modulo 2^{}",
+                                   shortText(r), toString(vt.lo), toString(vt.hi), f.name, f.type.str(),
+                                   f.type.width),
+                       {}, "a value that does not fit its field", true, vt.lo, vt.hi});
     }
     return n;
   }

@@ -120,8 +120,8 @@ z3::expr SmtEncoder::encode(NodeId id) {
     case Op::BitOr: return out(at(0, W) | at(1, W), W);
     case Op::BitXor: return out(at(0, W) ^ at(1, W), W);
     case Op::BitNot: {
-      if (argType(0).isSigned) return out(~at(0, W), W);
-      int N = argType(0).width, w = std::max(W, N + 1);
+      if (n.value == 0) return out(~at(0, W), W);  // -a-1: W holds it, signed
+      int N = static_cast<int>(n.value), w = std::max(W, N + 1);
       return out(bvConst(pow2(N) - 1, w) - at(0, w), w);
     }
     case Op::Eq:

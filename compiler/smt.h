@@ -17,8 +17,8 @@
 // commute with sign extension; comparisons, min, max, abs and if are exact on
 // exactly represented operands; shl and shr are concatenation with zeros and
 // bit extraction with sign extension (shr is floor division by 2^k, as the
-// evaluator's arithmetic shift); bitnot of a (uint N) is the subtraction
-// 2^N-1-a. Cost: one Z3 term per node, memoised, so linear in the DAG.
+// evaluator's arithmetic shift); bitnot is ~ on W bits (-a-1), or, of a
+// (uint N) input, the subtraction 2^N-1-a. Cost: one Z3 term per node, memoised, so linear in the DAG.
 #pragma once
 
 #include <z3++.h>

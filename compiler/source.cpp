@@ -33,6 +33,39 @@ bool DiagEngine::report(Diagnostic d) {
   if (d.severity == Severity::Warning && werror_) d.severity = Severity::Error;
   auto key = std::make_tuple(d.loc.file, d.loc.offset, static_cast<int>(d.severity), d.message);
   if (!seen_.insert(key).second) return false;
+  // A generated program can repeat one warning at one place thousands of times
+  // (one per distinct value), and one kind of warning at thousands of places:
+  // the first at a place is shown and the rest there counted, and past
+  // kShownPerGroup places the group's rest is one summary. O(log groups).
+  // (Under --strict the group's warnings are errors: the first fails the compile
+  // as ever, and the rest are counted as errors but folded the same way.)
+  if (!d.group.empty() && d.severity != Severity::Note) {
+    auto fold = [&](Folded& f) {
+      ++f.more;
+      if (d.hasValues) {
+        f.lo = f.hasValues ? std::min(f.lo, d.lo) : d.lo;
+        f.hi = f.hasValues ? std::max(f.hi, d.hi) : d.hi;
+        f.hasValues = true;
+      }
+    };
+    Group& g = groups_[d.group];
+    auto at = places_.find(std::make_tuple(d.group, d.loc.file, d.loc.offset));
+    if (at != places_.end() || g.shown >= kShownPerGroup) {
+      ++(d.severity == Severity::Error ? errors_ : warnings_);
+      if (at != places_.end() && at->second != kInSummary) {
+        fold(folded_[at->second]);
+      } else {
+        if (at == places_.end()) {
+          places_.emplace(std::make_tuple(d.group, d.loc.file, d.loc.offset), kInSummary);
+          ++g.places;
+        }
+        fold(g.rest);
+      }
+      return true;
+    }
+    ++g.shown;
+    places_.emplace(std::make_tuple(d.group, d.loc.file, d.loc.offset), diags_.size());
+  }
   if (d.severity == Severity::Error) {
     if (errors_ >= kMaxErrors) return false;
     ++errors_;
@@ -40,7 +73,23 @@ bool DiagEngine::report(Diagnostic d) {
     ++warnings_;
   }
   diags_.push_back(std::move(d));
+  folded_.emplace_back();
   return true;
+}
+
+// Decimal text of a 128-bit value (source.h does not depend on the expression
+// DAG's helpers).
+static std::string i128Text(__int128 v) {
+  if (v == 0) return "0";
+  bool neg = v < 0;
+  unsigned __int128 u = neg ? -static_cast<unsigned __int128>(v) : static_cast<unsigned __int128>(v);
+  std::string s;
+  while (u) {
+    s += static_cast<char>('0' + static_cast<int>(u % 10));
+    u /= 10;
+  }
+  if (neg) s += '-';
+  return std::string(s.rbegin(), s.rend());
 }
 
 static std::string renderOne(const SourceManager& sm, const Loc& loc, const char* kind,
@@ -86,7 +135,27 @@ std::string DiagEngine::render(const Diagnostic& d) const {
 
 std::string DiagEngine::render() const {
   std::string out;
-  for (const auto& d : diags_) out += render(d);
+  for (size_t i = 0; i < diags_.size(); ++i) {
+    out += render(diags_[i]);
+    const Folded& f = folded_[i];
+    if (f.more == 0) continue;
+    std::string values;
+    if (f.hasValues)
+      values = f.lo == f.hi ? fmt::format(" (value {})", i128Text(f.lo))
+                            : fmt::format(" (values {} to {})", i128Text(f.lo), i128Text(f.hi));
+    out += fmt::format("{}: note: {} more like this here{}\n", sm_.format(diags_[i].loc), f.more, values);
+  }
+  for (const auto& [what, g] : groups_) {
+    if (g.places == 0) continue;
+    const Folded& f = g.rest;
+    std::string values;
+    if (f.hasValues)
+      values = f.lo == f.hi ? fmt::format(", value {}", i128Text(f.lo))
+                            : fmt::format(", values {} to {}", i128Text(f.lo), i128Text(f.hi));
+    out += fmt::format("gapps: note: {} more {}{} of {} at {} more place{} ({} shown above{})\n", f.more,
+                       werror_ ? "error" : "warning", f.more == 1 ? "" : "s", what, g.places,
+                       g.places == 1 ? "" : "s", g.shown, values);
+  }
   if (errors_ >= kMaxErrors) out += fmt::format("gapps: too many errors ({}), stopping\n", errors_);
   return out;
 }

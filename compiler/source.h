@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <map>
 #include <set>
 #include <string>
 #include <string_view>
@@ -57,6 +58,14 @@ struct Diagnostic {
   Loc loc;
   std::string message;
   std::vector<std::pair<Loc, std::string>> notes;
+  // A warning with a group (its kind in words, e.g. "a value that does not fit its
+  // field") is shown in full the first time at its location; the later ones of
+  // that group there are folded into one line "N more like this here (values LO
+  // to HI)", the values from [lo, hi]. Past kShownPerGroup locations, the rest of
+  // the group is one line at the end (DiagEngine::render).
+  std::string group = {};
+  bool hasValues = false;
+  __int128 lo = 0, hi = 0;
 };
 
 class DiagEngine {
@@ -85,11 +94,30 @@ public:
 
   // Stops collecting after this many errors (a runaway input must not print forever).
   static constexpr int kMaxErrors = 50;
+  // Locations shown in full per group of warnings (a generated program can put one
+  // kind of warning at thousands of places).
+  static constexpr size_t kShownPerGroup = 5;
   bool tooMany() const { return errors_ >= kMaxErrors; }
 
 private:
+  // The warnings folded into diags_[i]: how many, and the span of their values.
+  struct Folded {
+    size_t more = 0;
+    bool hasValues = false;
+    __int128 lo = 0, hi = 0;
+  };
   const SourceManager& sm_;
   std::vector<Diagnostic> diags_;
+  struct Group {
+    size_t shown = 0;   // locations shown in full
+    size_t places = 0;  // further locations, folded into the summary line
+    Folded rest;        // the warnings at those locations
+  };
+  static constexpr size_t kInSummary = ~static_cast<size_t>(0);
+  std::vector<Folded> folded_;  // parallel to diags_
+  // (group, file, offset) -> index in diags_, or kInSummary
+  std::map<std::tuple<std::string, int, int>, size_t> places_;
+  std::map<std::string, Group> groups_;
   std::set<std::tuple<int, int, int, std::string>> seen_;
   int errors_ = 0;
   int warnings_ = 0;

@@ -542,6 +542,7 @@ std::string optimizedNote(const Report& r) {
 std::string formatText(const Report& r) {
   std::string out = fmt::format("gapps synth: {} (module {}, {} pair{}{}), target {}\n\n", r.source, r.module, r.pairs,
                                 r.pairs == 1 ? "" : "s", optimizedNote(r), targetName(r.options.target));
+  if (!r.command.empty()) out += "command: " + r.command + "\n\n";
   std::vector<Row> rows = buildRows(r);
   size_t w = 8;
   for (const Row& row : rows)
@@ -589,6 +590,7 @@ json toJson(const Report& r) {
   j["module"] = r.module;
   j["pairs"] = r.pairs;
   j["optimized"] = r.optimized;
+  j["command"] = r.command;
   if (r.optimized) j["pairsBeforeOptimize"] = r.pairsBeforeOptimize;
   j["target"] = targetName(r.options.target);
   j["tools"] = r.tools;
@@ -653,6 +655,7 @@ std::string formatMarkdown(const Report& r) {
   std::string out = fmt::format("## gapps synth: `{}` ({} pair{}{}, target {})\n\n", r.module, r.pairs,
                                 r.pairs == 1 ? "" : "s", optimizedNote(r), targetName(r.options.target));
   out += fmt::format("Source: `{}`.\n\n", r.source);
+  if (!r.command.empty()) out += fmt::format("Command: `{}`.\n\n", r.command);
   bool ratioCol = hasRatio(r);
   std::string head = "| |", rule = "|---|";
   for (const auto& s : r.selectors) {

@@ -101,6 +101,7 @@ struct Report {
   std::string module;
   size_t pairs = 0;
   bool optimized = false;          // -O: `pairs` are those of the optimised program
+  std::string command;             // the command line that remakes the report (its deciding options)
   size_t pairsBeforeOptimize = 0;  // with -O: the reduced program's
   Options options;
   std::map<std::string, std::string> tools;    // tool -> version line

@@ -18,8 +18,9 @@
 //                fits W bits and the low W bits of a sum or product depend only
 //                on the low W bits of the operands
 //   shl k        {bits(a, W-1-k, 0), k'b0};  shr k: bits(a, W-1+k, k) (floor)
-//   bit ops      on bits(., W-1, 0): exact on two's complement; bitnot of a
-//                (uint N) is ~a on N bits, i.e. 2^N-1-a
+//   bit ops      on bits(., W-1, 0): exact on two's complement; bitnot is
+//                ~bits(a, W-1, 0), i.e. -a-1, or, of a (uint N) input, 2^N-1-a
+//                (W <= N there, and the low W bits of both agree)
 //   abs          sign(a) ? -A : A;  min/max: a comparison and a mux
 //   comparisons  both operands extended to a common width, signed (each
 //                unsigned operand gets one bit more) if either is signed and then
@@ -179,7 +180,7 @@ private:
   std::string wireName(NodeId x) const {
     const Node& n = dag_.node(x);
     if (n.op == Op::Input) return names_.inputs[static_cast<size_t>(n.value)];
-    return fmt::format("t{}", x);
+    return fmt::format("{}{}", names_.expr, x);
   }
 
   void mark(NodeId x, int hi, int lo) {
@@ -213,7 +214,7 @@ private:
                                            fields()[f].name);
       return fmt::format("{}'d{}", w, std::max(idx, 0));
     }
-    return fmt::format("t{}_{}", x, names_.fields[f]);
+    return fmt::format("{}{}_{}", names_.expr, x, names_.fields[f]);
   }
 
   int wireWidth(NodeId x) const {
@@ -423,18 +424,20 @@ private:
       if (wire_[i]) {
         std::string e = expr(x);
         if (n.type.kind == VType::Str) {
-          body += fmt::format("    wire {}t{} = {};  // {}, program-wide string id\n",
-                              decl(globalWidth_, false, false), i, e, describe(x));
+          body += fmt::format("    wire {}{}{} = {};  // {}, program-wide string id\n",
+                              decl(globalWidth_, false, false), names_.expr, i, e, describe(x));
         } else {
-          body += fmt::format("    wire {}t{} = {};  // {}\n",
-                              decl(n.type.width, n.type.isSigned, n.type.kind == VType::Bool), i, e, describe(x));
+          body += fmt::format("    wire {}{}{} = {};  // {}\n",
+                              decl(n.type.width, n.type.isSigned, n.type.kind == VType::Bool), names_.expr, i, e,
+                              describe(x));
         }
       }
       if (!enc_[i].empty())
         for (size_t f = 0; f < nf; ++f) {
           if (!enc_[i][f]) continue;
-          body += fmt::format("    wire {}t{}_{} = {} ? {} : {};  // {} as an index into {}'s table\n",
-                              decl(fieldPortWidth(p_, f), false, false), i, names_.fields[f], ref(n.args[0]),
+          body += fmt::format("    wire {}{}{}_{} = {} ? {} : {};  // {} as an index into {}'s table\n",
+                              decl(fieldPortWidth(p_, f), false, false), names_.expr, i, names_.fields[f],
+                              ref(n.args[0]),
                               fieldRef(n.args[1], f), fieldRef(n.args[2], f), describe(x), names_.fields[f]);
         }
     }
@@ -484,14 +487,14 @@ private:
     for (size_t f = 0; f < nf; ++f) {
       int w = fieldPortWidth(p_, f);
       if (w == dataWidth())
-        body += fmt::format("    assign {} = sel_out;\n", names_.fields[f]);
+        body += fmt::format("    assign {} = {}out;\n", names_.fields[f], names_.sel);
       else if (w == 1)
-        body += fmt::format("    assign {} = sel_out[{}];\n", names_.fields[f], hi);
+        body += fmt::format("    assign {} = {}out[{}];\n", names_.fields[f], names_.sel, hi);
       else
-        body += fmt::format("    assign {} = sel_out[{}:{}];\n", names_.fields[f], hi, hi - w + 1);
+        body += fmt::format("    assign {} = {}out[{}:{}];\n", names_.fields[f], names_.sel, hi, hi - w + 1);
       hi -= w;
     }
-    body += "    assign error = ~sel_any;\n";
+    body += fmt::format("    assign error = ~{}any;\n", names_.sel);
     body += unusedSink();
 
     if (!internal_.empty()) {
@@ -540,8 +543,8 @@ private:
 
   // Pair k's wires: <stem>_cond and <stem>_<field>, the stem p<k>_<goal> naming
   // the goal the pair came from (pairWireStem in verilog_names.h).
-  std::string condWire(size_t k) const { return names_.pairs[k] + "_cond"; }
-  std::string actionWire(size_t k, size_t f) const { return names_.pairs[k] + "_" + names_.fields[f]; }
+  std::string condWire(size_t k) const { return names_.condWire(k); }
+  std::string actionWire(size_t k, size_t f) const { return names_.actionWire(k, f); }
 
   std::string pairData(size_t k) const {
     if (fields().size() == 1) return actionWire(k, 0);
@@ -591,19 +594,19 @@ private:
           "    // Depth: N = {} mux levels (never rebalanced by synthesis); size: N muxes of W bits\n"
           "    // plus an OR tree of N-1 gates for sel_any, N*W + N - 1 = {} cells.\n",
           w, n, cells);
-      s += fmt::format("    localparam {}sel_dflt = {};\n", vec, dflt);
+      s += fmt::format("    localparam {}{} = {};\n", vec, sel("dflt"), dflt);
       if (n == 0) {
-        s += "    wire sel_any = 1'b0;  // no pairs: error always\n";
-        s += fmt::format("    wire {}sel_out = sel_dflt;\n", vec);
+        s += fmt::format("    wire {} = 1'b0;  // no pairs: error always\n", sel("any"));
+        s += fmt::format("    wire {}{} = {};\n", vec, sel("out"), sel("dflt"));
         return s;
       }
       for (size_t i = n; i-- > 0;)
-        s += muxWire(vec, fmt::format("sel_chain_{}", i), condWire(i), pairData(i),
-                     i + 1 == n ? std::string("sel_dflt") : fmt::format("sel_chain_{}", i + 1));
-      s += "    wire sel_any = |{";
+        s += muxWire(vec, sel(fmt::format("chain_{}", i)), condWire(i), pairData(i),
+                     i + 1 == n ? sel("dflt") : sel(fmt::format("chain_{}", i + 1)));
+      s += fmt::format("    wire {} = |{{", sel("any"));
       for (size_t i = 0; i < n; ++i) s += (i == 0 ? "" : i % 4 == 0 ? ",\n        " : ", ") + condWire(i);
       s += "};\n";
-      s += fmt::format("    wire {}sel_out = sel_chain_0;\n", vec);
+      s += fmt::format("    wire {}{} = {};\n", vec, sel("out"), sel("chain_0"));
       return s;
     }
     // log: a tree of first-valid nodes (v, d) = (v1 | v2, v1 ? d1 : d2) over N + 1
@@ -636,10 +639,10 @@ private:
         "    // Depth: ceil(log2(N + 1)) = {} mux levels (bound ceil(log2(2N)) = {}); size: N muxes\n"
         "    // of W = {} bits and N - 1 ORs, N*W + N - 1 = {} cells, as many as the chain.\n",
         n, depth, bound, w, cells);
-    s += fmt::format("    localparam {}sel_dflt = {};\n", vec, dflt);
+    s += fmt::format("    localparam {}{} = {};\n", vec, sel("dflt"), dflt);
     s += treeNode(0, n, n, vec);  // here n >= 4: no pairs is the chain's case
-    s += fmt::format("    wire sel_any = {};\n", nodeV(0, n - 1));
-    s += fmt::format("    wire {}sel_out = sel_0_dflt_d;\n", vec);
+    s += fmt::format("    wire {} = {};\n", sel("any"), nodeV(0, n - 1));
+    s += fmt::format("    wire {}{} = {};\n", vec, sel("out"), sel("0_dflt_d"));
     return s;
   }
 
@@ -659,14 +662,17 @@ private:
     s += treeNode(ra, b, n, vec);
     const std::string lv = nodeV(a, lb);
     const size_t hi = std::min(b, n - 1);  // the last pair covered
-    if (ra <= hi) s += fmt::format("    wire sel_{}_{}_v = {} | {};\n", a, hi, lv, nodeV(ra, hi));
+    if (ra <= hi) s += fmt::format("    wire {}{}_{}_v = {} | {};\n", names_.sel, a, hi, lv, nodeV(ra, hi));
     s += muxWire(vec, nodeD(a, b, n), lv, nodeD(a, lb, n), nodeD(ra, b, n));
     return s;
   }
-  std::string nodeV(size_t a, size_t b) const { return a == b ? condWire(a) : fmt::format("sel_{}_{}_v", a, b); }
+  std::string nodeV(size_t a, size_t b) const {
+    return a == b ? condWire(a) : fmt::format("{}{}_{}_v", names_.sel, a, b);
+  }
+  std::string sel(const std::string& rest) const { return names_.sel + rest; }
   std::string nodeD(size_t a, size_t b, size_t n) const {
-    if (a == b) return a == n ? std::string("sel_dflt") : pairData(a);
-    return b == n ? fmt::format("sel_{}_dflt_d", a) : fmt::format("sel_{}_{}_d", a, b);
+    if (a == b) return a == n ? sel("dflt") : pairData(a);
+    return b == n ? fmt::format("{}{}_dflt_d", names_.sel, a) : fmt::format("{}{}_{}_d", names_.sel, a, b);
   }
 
   // ---- bits no output depends on ------------------------------------------------------
@@ -704,7 +710,7 @@ private:
         "\n    // Bits no output depends on: operands computed modulo 2^W read only their low bits,\n"
         "    // and the program may not read every input. Verilator does not report a signal\n"
         "    // whose name contains 'unused'; synthesis removes the wire.\n"
-        "    wire unused_bits = &{1'b0";
+        "    wire " + names_.unused + " = &{1'b0";
     for (size_t i = 0; i < parts.size(); ++i) s += (i % 8 == 7 ? ",\n        " : ", ") + parts[i];
     s += ", 1'b0};\n";
     return s;
@@ -722,17 +728,17 @@ private:
     s += ");\n";
     for (size_t f = 0; f < fields().size(); ++f) {
       const FieldDecl& fd = fields()[f];
-      s += fmt::format("    wire {}core_{};\n",
+      s += fmt::format("    wire {}{}_{};\n",
                        decl(fieldPortWidth(p_, f), fd.type.kind == VType::Int && fd.type.isSigned,
                             fd.type.kind == VType::Bool),
-                       names_.fields[f]);
+                       names_.coreInst, names_.fields[f]);
     }
-    s += "    wire core_error;\n\n";
-    s += fmt::format("    {} core (\n", names_.core);
+    s += fmt::format("    wire {}_error;\n\n", names_.coreInst);
+    s += fmt::format("    {} {} (\n", names_.core, names_.coreInst);
     std::vector<std::pair<std::string, std::string>> conns;
     for (const std::string& in : names_.inputs) conns.push_back({in, in});
-    for (const std::string& f : names_.fields) conns.push_back({f, "core_" + f});
-    conns.push_back({"error", "core_error"});
+    for (const std::string& f : names_.fields) conns.push_back({f, names_.coreInst + "_" + f});
+    conns.push_back({"error", names_.coreInst + "_error"});
     size_t nw = 0;
     for (const auto& c : conns) nw = std::max(nw, c.first.size());
     for (size_t i = 0; i < conns.size(); ++i)
@@ -746,8 +752,8 @@ private:
     s += "            error <= 1'b0;\n";
     s += "        end else begin\n";
     for (size_t f = 0; f < fields().size(); ++f)
-      s += fmt::format("            {} <= core_{};\n", names_.fields[f], names_.fields[f]);
-    s += "            error <= core_error;\n";
+      s += fmt::format("            {} <= {}_{};\n", names_.fields[f], names_.coreInst, names_.fields[f]);
+    s += fmt::format("            error <= {}_error;\n", names_.coreInst);
     s += "        end\n";
     s += "    end\n";
     s += "endmodule\n";
@@ -759,7 +765,7 @@ private:
     std::string s;
     s += fmt::format("// {}.v: generated by gapps {} from {}; do not edit.\n", names_.module, opts_.toolVersion,
                      commentSafe(src));
-    s += fmt::format("// Regenerate with: gapps emit {} --selector {}\n", commentSafe(src), selectorName(opts_.selector));
+    s += fmt::format("// Regenerate with: gapps emit {} {}\n", commentSafe(src), commentSafe(optionsText()));
     s += fmt::format("// Program '{}': {} inputs, {} fields, {} pairs; ports and encodings in {}.json.\n",
                      commentSafe(p_.module->name), p_.inputs().size(), fields().size(), p_.pairs.size(),
                      names_.module);
@@ -777,6 +783,12 @@ private:
     return s;
   }
 
+  // The command-line options that decide this output (selector and -O); the
+  // rest (limits, --strict, the output folder) change nothing in it.
+  std::string optionsText() const {
+    return fmt::format("--selector {}{}", selectorName(opts_.selector), opts_.optimized ? " -O" : "");
+  }
+
   // ---- the manifest ------------------------------------------------------------------------
   ojson manifest() const {
     ojson m;
@@ -788,6 +800,8 @@ private:
     m["core_module"] = names_.core;
     m["verilog"] = names_.module + ".v";
     m["selector"] = selectorName(opts_.selector);
+    m["optimized"] = opts_.optimized;
+    m["options"] = optionsText();  // every option of `gapps emit` that changes the output
     m["latency"] = 1;
     m["clock"] = "clk";
     m["reset"] = {{"port", "rst"}, {"synchronous", true}, {"active", "high"}};
@@ -880,6 +894,7 @@ EmitResult emitVerilog(const Program& p, const SourceManager& sm, const EmitOpti
   EmitResult r;
   VerilogNames names = assignVerilogNames(p, sm, &r.errors);
   if (!r.errors.empty()) return r;
+  r.notes = names.renamed;
   Emitter(p, sm, opts, std::move(names)).run(&r);
   return r;
 }

@@ -11,7 +11,7 @@
 //
 // Port conventions (what a test bench or co-simulation needs):
 //   - an input `(int N)` is `signed [N-1:0]`, `(uint N)` is `[N-1:0]`, `bool` is
-//     one bit; names legalized by legalizeIdentifier (`-` -> `_`);
+//     one bit; names from assignVerilogNames (`-` -> `_`, a keyword `dist` -> `dist_`);
 //   - an int field is its declared type, the stored value wrapped to its width
 //     (two's complement); a bool field one bit; a string field the unsigned
 //     index into its table (Program::stringTables[f], index 0 = the default),
@@ -34,10 +34,12 @@ const char* selectorName(SelectorKind k);
 struct EmitOptions {
   SelectorKind selector = SelectorKind::Log;
   std::string toolVersion;  // written into the header comment and the manifest
+  bool optimized = false;   // the program is -O's: said in the header's command line and the manifest
 };
 
 struct EmitResult {
   std::vector<Diagnostic> errors;  // located; when non-empty nothing else is meaningful
+  std::vector<Diagnostic> notes;   // a source name given another Verilog name (a keyword, `error`)
   std::string moduleName;          // the Verilog top module: the files are <moduleName>.v/.json
   std::string verilog;
   std::string manifest;            // JSON, keys in a fixed order, ending in a newline

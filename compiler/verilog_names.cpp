@@ -1,27 +1,31 @@
-// Verilog names for a program's ports: legalization, keywords, reserved names,
-// collisions (see verilog_names.h).
+// Verilog names for a program's ports and for the compiler's own wires (see
+// verilog_names.h).
 //
 // Symbol characters (LANGUAGE.md allows `- * ? ! + < > = / _ .` and the reader
 // `:`): `-` and `.` become `_`; the others become `_` and a mnemonic, with a
 // further `_` when a letter or digit follows, so the result stays readable:
 //     ?  _p (a Lisp predicate)   !  _bang    *  _star    +  _plus
 //     <  _lt    >  _gt    =  _eq    /  _slash    :  _colon
-// Several symbols can map to one name (`a-b` and `a_b`): that is an error at the
-// second declaration, as is a keyword or a reserved name.
 //
-// Reserved names are the ones the backend generates beside the user's ports, in
-// both modules (verilog.cpp); a user name may not take them even where this
-// program would not generate that exact wire, so that renaming or adding a pair
-// never turns a valid program into an invalid one:
-//     clk rst error            ports of the circuit
-//     t<N>, t<N>_...           one wire per expression node (N: the node id that
-//                              `gapps reduce` prints as tN), per-field encodings
-//     p<N>_...                 pair N's condition and action wires,
-//                              p<N>_<goal>_cond and p<N>_<goal>_<field>
-//     sel_...                  the selector's wires
-//     core, core_...           the core instance and its outputs in the top module
-//     unused_bits              the sink of bits no output depends on
-// and a field may not be named `cond` (p<N>_<goal>_cond is pair N's condition).
+// A user's name is never refused because of Verilog or of the compiler
+// (LANGUAGE.md, "The circuit"): a Verilog-2005 or SystemVerilog keyword, or one of
+// the circuit's own ports clk, rst and error, gets a trailing `_` (`dist` ->
+// `dist_`, `error` -> `error_`), and a name that cannot start a Verilog
+// identifier (a digit) gets a leading `_`; each such rename is a note. Only two
+// source names that still become one Verilog name (`a-b` and `a_b`) are an error,
+// at the second declaration, with a suggestion.
+//
+// The compiler's own wires give way to the user's names instead. Each class has
+// a prefix (or, for the condition wires, a suffix) that gets one more `_` until
+// no port of the program has that class's form:
+//     <expr><N>, <expr><N>_<field>   expression wires ("t": t12, t12_speech)
+//     <pair><k>_<goal>_...           pair k's wires ("p": p0_top_cond)
+//     ..._<cond>                     a pair's condition ("cond"; a field may be `cond`)
+//     <sel>...                       the selector's wires ("sel_": sel_any)
+//     <core>, <core>_...             the core instance and its outputs in the top ("core")
+//     <unused>                       the sink of bits no output depends on ("unused_bits")
+// so a program whose names do not have these forms gets exactly the names it
+// always had, and one that has an input `t0` gets expression wires t_0, t_1, ...
 #include "verilog_names.h"
 
 #include <fmt/format.h>
@@ -82,24 +86,42 @@ const char* mnemonic(char c) {
   }
 }
 
-bool digitsThen(const std::string& id, size_t from, bool needUnderscore) {
-  size_t i = from;
+// id is <prefix><digits>, or <prefix><digits>_... when `thenUnderscore`
+// (with `orEnd`: <prefix><digits> alone too).
+bool numbered(const std::string& id, const std::string& prefix, bool thenUnderscore, bool orEnd) {
+  if (id.rfind(prefix, 0) != 0) return false;
+  size_t i = prefix.size(), from = i;
   while (i < id.size() && std::isdigit(static_cast<unsigned char>(id[i]))) ++i;
   if (i == from) return false;
-  if (i == id.size()) return !needUnderscore;
-  return id[i] == '_';
+  if (i == id.size()) return orEnd;
+  return thenUnderscore && id[i] == '_';
 }
 
-bool startsWith(const std::string& s, const char* p) { return s.rfind(p, 0) == 0; }
+bool startsWith(const std::string& s, const std::string& p) { return s.rfind(p, 0) == 0; }
 
-// Why `id` cannot be a Verilog port name at all, or "".
-std::string problem(const std::string& id, bool isField) {
-  if (id.empty() || !(std::isalpha(static_cast<unsigned char>(id[0])) || id[0] == '_'))
-    return fmt::format("'{}' is not a legal Verilog name: it must start with a letter or '_'", id);
-  if (const char* std = keywordStandard(id)) return fmt::format("'{}' is a {} keyword", id, std);
-  if (const char* why = reservedFor(id, isField))
-    return fmt::format("'{}' is reserved for {}", id, why);
-  return "";
+bool legalStart(const std::string& id) {
+  return !id.empty() && (std::isalpha(static_cast<unsigned char>(id[0])) || id[0] == '_');
+}
+
+// The module's own ports, which keep their names: a source name equal to one of
+// them is renamed like a keyword.
+bool isFixedPort(const std::string& id) { return id == "clk" || id == "rst" || id == "error"; }
+
+// The prefix (or suffix) of one class of the compiler's names, lengthened by `_`
+// until no user name has the class's form. O(ports x tries); a try is needed only
+// per user name of that form, so in practice O(ports).
+template <class Has>
+std::string giveWay(std::string base, const std::vector<std::string>& users, Has has) {
+  for (;;) {
+    bool clash = false;
+    for (const std::string& u : users)
+      if (has(u, base)) {
+        clash = true;
+        break;
+      }
+    if (!clash) return base;
+    base += '_';
+  }
 }
 
 }  // namespace
@@ -136,90 +158,107 @@ const char* keywordStandard(const std::string& id) {
   return it == table.end() ? nullptr : it->second;
 }
 
-const char* reservedFor(const std::string& id, bool isField) {
-  if (id == "clk") return "the clock port";
-  if (id == "rst") return "the reset port";
-  if (id == "error") return "the port that says no pair applies";
-  if (id == "core" || startsWith(id, "core_")) return "the core instance and its outputs in the top module";
-  if (id == "unused_bits") return "the sink of bits no output depends on";
-  if (startsWith(id, "sel_")) return "the selector's wires";
-  if (id.size() > 1 && id[0] == 't' && digitsThen(id, 1, false)) return "the expression wires t<N>";
-  if (id.size() > 1 && id[0] == 't' && digitsThen(id, 1, true)) return "the expression wires t<N>_<field>";
-  if (id.size() > 1 && id[0] == 'p' && digitsThen(id, 1, true)) return "the pair wires p<N>_...";
-  if (isField && id == "cond") return "the pair condition wires p<N>_<goal>_cond";
-  return nullptr;
-}
-
 VerilogNames assignVerilogNames(const Program& p, const SourceManager& sm, std::vector<Diagnostic>* errors) {
   const Module& m = *p.module;
   VerilogNames names;
   std::unordered_map<std::string, std::pair<std::string, Loc>> taken;  // Verilog name -> (source name, loc)
 
-  auto usable = [&](const std::string& id, bool isField) {
-    return problem(id, isField).empty() && !taken.count(id);
+  // The Verilog name of a source name, and why it differs from the plain
+  // legalization ("" when it does not).
+  auto spell = [](const std::string& src, std::string* why) {
+    std::string id = legalizeIdentifier(src);
+    if (!legalStart(id)) {
+      *why = fmt::format("'{}' cannot start a Verilog name", id);
+      id = "_" + id;
+    }
+    for (;;) {
+      if (const char* std = keywordStandard(id)) {
+        if (why->empty()) *why = fmt::format("'{}' is a {} keyword", id, std);
+      } else if (isFixedPort(id)) {
+        if (why->empty()) *why = fmt::format("'{}' is one of the module's own ports", id);
+      } else {
+        return id;
+      }
+      id += '_';
+    }
   };
-  // A source name that would work, for the message: the name with a suffix
-  // (or, where a reserved prefix is the trouble, a prefix), then numbered.
-  auto suggest = [&](const std::string& src, const char* tag, bool isField) {
-    std::vector<std::string> cands = {src + "-" + tag, std::string(tag) + "-" + src};
+  // A source name that would work, for the message: the name with a suffix, then numbered.
+  auto suggest = [&](const std::string& src, const char* tag) {
+    std::vector<std::string> cands = {src + "-" + tag};
     for (int k = 2; k < 100; ++k) cands.push_back(fmt::format("{}-{}{}", src, tag, k));
-    for (const std::string& c : cands)
-      if (usable(legalizeIdentifier(c), isField)) return c;
+    for (const std::string& c : cands) {
+      std::string why;
+      if (!taken.count(spell(c, &why))) return c;
+    }
     return cands[0];
   };
 
-  auto port = [&](const std::string& src, const Loc& loc, const char* what, const char* tag, bool isField) {
-    std::string id = legalizeIdentifier(src);
-    std::string why = problem(id, isField);
-    std::string as = id == src ? "" : fmt::format(" (its Verilog name is '{}')", id);
-    if (!why.empty()) {
-      errors->push_back({Severity::Error, loc,
-                         fmt::format("{} '{}' cannot be a Verilog port{}: {}; rename it, e.g. '{}'", what, src, as,
-                                     why, suggest(src, tag, isField)),
-                         {}});
-    } else if (auto it = taken.find(id); it != taken.end()) {
+  auto port = [&](const std::string& src, const Loc& loc, const char* what, const char* tag) {
+    std::string why;
+    std::string id = spell(src, &why);
+    if (auto it = taken.find(id); it != taken.end()) {
       errors->push_back({Severity::Error, loc,
                          fmt::format("{} '{}' has the Verilog name '{}', already taken by '{}'; rename it, e.g. '{}'",
-                                     what, src, id, it->second.first, suggest(src, tag, isField)),
+                                     what, src, id, it->second.first, suggest(src, tag)),
                          {{it->second.second, fmt::format("'{}' declared here", it->second.first)}}});
     } else {
       taken.emplace(id, std::make_pair(src, loc));
+      if (!why.empty())
+        names.renamed.push_back({Severity::Note, loc,
+                                 fmt::format("{} '{}' is port '{}' in the Verilog: {}", what, src, id, why), {}});
     }
     return id;
   };
 
-  for (const InputDecl& in : m.inputs) names.inputs.push_back(port(in.name, in.loc, "input", "in", false));
-  for (const FieldDecl& f : m.fields) names.fields.push_back(port(f.name, f.loc, "field", "out", true));
+  for (const InputDecl& in : m.inputs) names.inputs.push_back(port(in.name, in.loc, "input", "in"));
+  for (const FieldDecl& f : m.fields) names.fields.push_back(port(f.name, f.loc, "field", "out"));
+
+  // The compiler's own names give way to the user's (the header comment above).
+  std::vector<std::string> users = names.inputs;
+  users.insert(users.end(), names.fields.begin(), names.fields.end());
+  names.expr = giveWay("t", users, [](const std::string& u, const std::string& b) {
+    return numbered(u, b, true, true);
+  });
+  names.pair = giveWay("p", users, [](const std::string& u, const std::string& b) {
+    return numbered(u, b, true, false);
+  });
+  names.cond = giveWay("cond", names.fields, [](const std::string& u, const std::string& b) { return u == b; });
+  names.sel = giveWay("sel_", users, [](const std::string& u, const std::string& b) { return startsWith(u, b); });
+  names.coreInst = giveWay("core", users, [](const std::string& u, const std::string& b) {
+    return u == b || startsWith(u, b + "_");
+  });
+  names.unused = giveWay("unused_bits", users, [](const std::string& u, const std::string& b) { return u == b; });
   names.pairs.reserve(p.pairs.size());
-  for (size_t k = 0; k < p.pairs.size(); ++k) names.pairs.push_back(pairWireStem(k, p.pairs[k].origin.head));
+  for (size_t k = 0; k < p.pairs.size(); ++k)
+    names.pairs.push_back(fmt::format("{}{}_{}", names.pair, k, pairGoalStem(p.pairs[k].origin.head)));
 
   // The module name lives in Verilog's definitions name space: only a keyword or
-  // an illegal start is a problem. A name taken from the file's stem has no
-  // declaration; the error then points at the start of the main file.
-  names.module = legalizeIdentifier(m.name);
-  names.core = names.module + "_core";
-  Loc loc = m.nameLoc;
-  if (!loc.valid())
-    for (int i = 0; i < sm.count(); ++i)
-      if (sm.file(i).path == m.mainFile) {
-        loc = Loc{i, 1, 1, 0};
-        break;
-      }
+  // an illegal start matters, and it is renamed the same way. A name taken from
+  // the file's stem has no declaration; the note then points at the start of the
+  // main file.
   std::string why;
-  const std::string& id = names.module;
-  if (id.empty() || !(std::isalpha(static_cast<unsigned char>(id[0])) || id[0] == '_'))
-    why = fmt::format("'{}' is not a legal Verilog name: it must start with a letter or '_'", id);
-  else if (const char* std = keywordStandard(id))
-    why = fmt::format("'{}' is a {} keyword", id, std);
+  names.module = legalizeIdentifier(m.name);
+  if (!legalStart(names.module)) {
+    why = fmt::format("'{}' cannot start a Verilog name", names.module);
+    names.module = "_" + names.module;
+  }
+  while (const char* std = keywordStandard(names.module)) {
+    if (why.empty()) why = fmt::format("'{}' is a {} keyword", names.module, std);
+    names.module += '_';
+  }
+  names.core = names.module + "_core";
   if (!why.empty()) {
-    std::string from = m.nameLoc.valid() ? "" : " (taken from the file name)";
-    std::string fix = m.name + "-ctl";
-    if (!(std::isalpha(static_cast<unsigned char>(fix[0])) || fix[0] == '_')) fix = "m-" + m.name;
-    errors->push_back({Severity::Error, loc,
-                       fmt::format("module name '{}'{} cannot be a Verilog module name: {}; name it with "
-                                   "(module {})",
-                                   m.name, from, why, fix),
-                       {}});
+    Loc loc = m.nameLoc;
+    if (!loc.valid())
+      for (int i = 0; i < sm.count(); ++i)
+        if (sm.file(i).path == m.mainFile) {
+          loc = Loc{i, 1, 1, 0};
+          break;
+        }
+    names.renamed.push_back({Severity::Note, loc,
+                             fmt::format("module '{}'{} is module '{}' in the Verilog: {}", m.name,
+                                         m.nameLoc.valid() ? "" : " (named after the file)", names.module, why),
+                             {}});
   }
   return names;
 }
@@ -233,10 +272,6 @@ std::string pairGoalStem(const std::string& head) {
   if (stem.size() > kMaxStem) stem.resize(kMaxStem);
   while (stem.size() > 1 && stem.back() == '_') stem.pop_back();
   return stem;
-}
-
-std::string pairWireStem(size_t k, const std::string& head) {
-  return fmt::format("p{}_{}", k, pairGoalStem(head));
 }
 
 std::string commentSafe(const std::string& s) {

@@ -1,11 +1,13 @@
-// Verilog names for a program's module, inputs and fields (LANGUAGE.md, "The
-// circuit": `-` becomes `_`; a name that collides or is a keyword is a compile
-// error with a suggestion).
+// Verilog names for a program's module, ports and the compiler's own wires
+// (LANGUAGE.md, "The circuit": `-` becomes `_`; a keyword gets a trailing `_`;
+// two source names that become one Verilog name are a compile error with a
+// suggestion).
 //
-// The Verilog backend (verilog.h) and the co-simulation harness both name ports
-// through assignVerilogNames, so they cannot disagree. The mapping of symbol
-// characters and the names reserved for generated wires are documented in
-// verilog_names.cpp.
+// Everything that names a port or a generated wire (the Verilog backend, the
+// manifest, the co-simulation glue, the test bench, the synthesis wrapper) takes
+// the names from one VerilogNames made by assignVerilogNames, so they cannot
+// disagree. verilog_names.cpp documents the mapping and how the compiler's own
+// names give way to the user's.
 #pragma once
 
 #include <string>
@@ -21,9 +23,23 @@ struct VerilogNames {
   std::string core;                 // module + "_core": the combinational core
   std::vector<std::string> inputs;  // per input, in declaration order
   std::vector<std::string> fields;  // per field, in declaration order
-  // Per pair k: the stem of its wires, p<k>_<goal> (pairWireStem); the condition
-  // is <stem>_cond, field f's action <stem>_<fields[f]>.
+  // Per pair k: the stem of its wires, <pair><k>_<goal> (pairGoalStem); the
+  // condition is condWire(k), field f's action actionWire(k, f).
   std::vector<std::string> pairs;
+  // The compiler's own names, chosen after the user's so that they never take one
+  // (each gets underscores until no port has its form; verilog_names.cpp):
+  std::string expr = "t";             // expression wires <expr><N>, <expr><N>_<field>
+  std::string pair = "p";             // pair wires <pair><k>_<goal>_...
+  std::string cond = "cond";          // a pair's condition wire is <stem>_<cond>
+  std::string sel = "sel_";           // selector wires <sel>any, <sel>out, ...
+  std::string coreInst = "core";      // the core instance and its outputs <coreInst>_<field>
+  std::string unused = "unused_bits"; // the sink of bits no output depends on
+  // One note per source name whose Verilog name is not its plain legalization
+  // (a keyword, clk/rst/error, a leading digit), at its declaration.
+  std::vector<Diagnostic> renamed;
+
+  std::string condWire(size_t k) const { return pairs[k] + "_" + cond; }
+  std::string actionWire(size_t k, size_t f) const { return pairs[k] + "_" + fields[f]; }
 };
 
 // The part of a pair's wire names that says which goal it came from: the head
@@ -33,15 +49,10 @@ struct VerilogNames {
 // in front of it makes the names unique.
 std::string pairGoalStem(const std::string& head);
 
-// p<k>_<pairGoalStem(goal)>. A Verilog name that no port can take (p<N>_ is
-// reserved) and no other pair's wire has (the digits after `p` end at the
-// first `_`, and the stem starts with a letter).
-std::string pairWireStem(size_t k, const std::string& head);
-
 // The Verilog spelling of one gapps symbol: letters, digits and `_` stay, `-`
 // and `.` become `_`, the other symbol characters become `_` plus a mnemonic
 // (`ready?` -> `ready_p`, `a+b` -> `a_plus_b`). Never fails; the result may still
-// be illegal (a leading digit) or a keyword: assignVerilogNames checks that.
+// be illegal (a leading digit) or a keyword: assignVerilogNames renames those.
 std::string legalizeIdentifier(const std::string& symbol);
 
 // "Verilog-2005" or "SystemVerilog" when `id` is a keyword of IEEE 1364-2005 or
@@ -53,15 +64,11 @@ const char* keywordStandard(const std::string& id);
 // the backend and the test bench writer (sim/testbench.cpp).
 std::string commentSafe(const std::string& s);
 
-// Why `id` is reserved for a port or wire the backend generates, or nullptr.
-// `isField`: a field name is also reserved where it would complete a generated
-// pair wire name (`cond`: p<k>_<goal>_cond).
-const char* reservedFor(const std::string& id, bool isField);
-
-// Names every port of the program's circuit. Each problem (illegal, keyword,
-// reserved, two names mapping to one) is appended to *errors as an error at the
+// Names every port and generated wire of the program's circuit. Two source names
+// that map to one Verilog name are appended to *errors as an error at the second
 // declaration, with a suggested source name; the names are meaningful only when
-// no error was added. Cost: O(total name length) with one hash set.
+// no error was added. Cost: O(total name length) with one hash set, plus a pass
+// over the ports per class of generated names.
 VerilogNames assignVerilogNames(const Program& p, const SourceManager& sm, std::vector<Diagnostic>* errors);
 
 }  // namespace gapps

@@ -526,6 +526,7 @@ std::string checkModel(const ModelInfo& info, const Program& p, const SourceMana
     EmitOptions eo;
     eo.selector = std::string(info.selector) == "linear" ? SelectorKind::Linear : SelectorKind::Log;
     eo.toolVersion = info.toolVersion;
+    eo.optimized = optimized;
     EmitResult r = emitVerilog(p, sm, eo);
     if (!r.ok() || hashText(r.verilog) != info.verilogHash)
       return optimized ? "the model was built from other Verilog than the -O program emits here (a stale model, "

@@ -222,8 +222,8 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
     s += "    // The pair conditions inside the design: the first true one is the pair it chose.\n";
     s += fmt::format("    wire [{}:0] {} = {{", np - 1, conds);
     for (size_t k = np; k-- > 0;)
-      s += fmt::format("{}{}.core.{}_cond{}", (np - 1 - k) % 4 == 0 && k + 1 != np ? "\n        " : "", dut,
-                       names.pairs[k], k ? ", " : "");
+      s += fmt::format("{}{}.{}.{}{}", (np - 1 - k) % 4 == 0 && k + 1 != np ? "\n        " : "", dut,
+                       names.coreInst, names.condWire(k), k ? ", " : "");
     s += "};\n";
     s += fmt::format("    function integer {};\n        input [{}:0] c;\n        integer k;\n", firstTrue, np - 1);
     s += fmt::format("        begin\n            {} = -1;\n", firstTrue);

@@ -135,6 +135,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
       EmitOptions eo;
       eo.selector = sel == "linear" ? SelectorKind::Linear : SelectorKind::Log;
       eo.toolVersion = kVersion;
+      eo.optimized = o.optimize;
       EmitResult r = emitVerilog(design, c->sources, eo);
       if (!r.ok()) {
         DiagEngine diags(c->sources);

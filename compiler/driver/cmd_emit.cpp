@@ -44,9 +44,16 @@ void registerEmit(CLI::App& app, int& exitCode) {
     EmitOptions eo;
     eo.selector = o->selector == "linear" ? SelectorKind::Linear : SelectorKind::Log;
     eo.toolVersion = kVersion;
+    eo.optimized = o->optimize;
     // -O: the optimised program replaces the reduced one (optimize.h; equivalent by proof).
     if (o->optimize) *c->program = optimizeProgram(*c->program, CheckOptions{});
     EmitResult r = emitVerilog(*c->program, c->sources, eo);
+    if (!r.notes.empty()) {
+      // A source name that Verilog spells otherwise (a keyword, `error`): said once, here.
+      DiagEngine notes(c->sources);
+      for (auto& d : r.notes) notes.report(std::move(d));
+      std::cerr << notes.render();
+    }
     if (!r.ok()) {
       DiagEngine diags(c->sources);
       for (auto& d : r.errors) diags.report(std::move(d));

@@ -87,8 +87,8 @@ int runEquiv(const EquivCmdOptions& o) {
 
   if (c) {
     EmittedDesign lin, log;
-    if (!emitInto(*c, SelectorKind::Linear, work + "/linear", lin) ||
-        !emitInto(*c, SelectorKind::Log, work + "/log", log)) {
+    if (!emitInto(*c, SelectorKind::Linear, false, work + "/linear", lin) ||
+        !emitInto(*c, SelectorKind::Log, false, work + "/log", log)) {
       if (!keep) fs::remove_all(work, ec);
       return 1;
     }

@@ -102,6 +102,15 @@ int runSynth(const SynthCmdOptions& o) {
   rep.source = o.common.file;
   rep.pairs = c->program->pairs.size();
   rep.optimized = o.optimize;
+  // The options that decide the report's figures, as a command that remakes it.
+  rep.command = fmt::format("gapps synth {} --selector {} --target {}", o.common.file, o.selector, o.target);
+  if (opts.target == Target::Ice40) {
+    if (o.noPnr) rep.command += " --no-pnr";
+    else rep.command += fmt::format(" --seeds {} --freq {}", o.seeds, o.freq);
+    if (!o.pcf.empty()) rep.command += " --pcf " + o.pcf;
+    rep.command += fmt::format(" --device {} --package {}", opts.device, opts.package);
+  }
+  if (o.optimize) rep.command += " -O";
   rep.pairsBeforeOptimize = reducedPairs;
   rep.options = opts;
   rep.workDir = work;
@@ -114,7 +123,7 @@ int runSynth(const SynthCmdOptions& o) {
   };
   for (SelectorKind k : kinds) {
     EmittedDesign e;
-    if (!emitInto(*c, k, work + "/" + selectorName(k), e)) {
+    if (!emitInto(*c, k, o.optimize, work + "/" + selectorName(k), e)) {
       if (!keep) std::filesystem::remove_all(work, ec);
       return 1;
     }

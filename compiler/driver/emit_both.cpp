@@ -26,10 +26,11 @@ std::string portsFromManifest(const std::string& manifest, std::vector<HdlPort>&
   return "";
 }
 
-bool emitInto(const Compilation& c, SelectorKind k, const std::string& dir, EmittedDesign& out) {
+bool emitInto(const Compilation& c, SelectorKind k, bool optimized, const std::string& dir, EmittedDesign& out) {
   EmitOptions eo;
   eo.selector = k;
   eo.toolVersion = kVersion;
+  eo.optimized = optimized;
   EmitResult r = emitVerilog(*c.program, c.sources, eo);
   if (!r.ok()) {
     DiagEngine diags(c.sources);

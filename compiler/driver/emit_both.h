@@ -21,7 +21,7 @@ struct EmittedDesign {
 
 // Emits c's program with selector `k` into `dir` (created). Diagnostics go to
 // stderr; returns false when nothing could be emitted or written.
-bool emitInto(const Compilation& c, SelectorKind k, const std::string& dir, EmittedDesign& out);
+bool emitInto(const Compilation& c, SelectorKind k, bool optimized, const std::string& dir, EmittedDesign& out);
 
 // The ports of the manifest's "ports" array; "" or an error message. With
 // `isSigned`, also each port's signedness, in the same order.

@@ -337,6 +337,19 @@ private:
         out = left ? Range{ra.lo * (1 << k), ra.hi * (1 << k)}
                    : Range{ra.lo >> k, ra.hi >> k};  // arithmetic: floor
         e = mkOp(left ? "shl" : "shr", {a.first}, k);
+      } else if (c == 9 && rng_.chance(25)) {
+        // bitnot (LANGUAGE.md): 2^N-1-a of a (uint N) input, named directly or
+        // through a Rex parameter; the exact -a-1 of anything else.
+        const Rex& x = *a.first;
+        if (x.kind == Rex::Input && !p_.inputs[static_cast<size_t>(x.index)].isSigned) {
+          i128 m = (static_cast<i128>(1) << p_.inputs[static_cast<size_t>(x.index)].width) - 1;
+          out = {m - ra.hi, m - ra.lo};
+        } else if (x.kind == Rex::Param) {
+          out = {-kParamBound - 1, 65535};  // either form: a parameter may stand for a (uint 16) input
+        } else {
+          out = {-ra.hi - 1, -ra.lo - 1};
+        }
+        e = mkOp("bitnot", {a.first});
       } else if (c == 9) {
         auto b = genInt(sc, depth - 1);
         // The result lies in the smallest two's complement type holding both ranges.

@@ -119,9 +119,16 @@ TEST(SmtEncoding, MatchesExactSemanticsOnRandomExpressions) {
       Op op = intOps[rng() % std::size(intOps)];
       int k = static_cast<int>(rng() % 70);
       switch (op) {
+        case Op::BitNot: {
+          // Both forms: the exact -a-1 (k = 0), and the complement within the
+          // operand's own width where it is unsigned (as of a (uint N) input).
+          NodeId a = pick(ints);
+          const ValueType& at = dag.node(a).type;
+          n = dag.make(op, {a}, &err, (rng() % 2 && at.lo >= 0) ? at.width : 0);
+          break;
+        }
         case Op::Neg:
         case Op::Abs:
-        case Op::BitNot:
         case Op::Shl:
         case Op::Shr: n = dag.make(op, {pick(ints)}, &err, k); break;
         case Op::Mux: n = dag.make(op, {pick(bools), pick(ints), pick(ints)}, &err); break;

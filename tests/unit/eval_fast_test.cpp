@@ -77,6 +77,7 @@ TEST(EvalFast, IntegerOperationsAgreeWithApply) {
         }
       for (i128 u : xs) {
         for (Op op : {Op::Neg, Op::Abs, Op::BitNot}) expectSame(op, {u}, 0, rt, {tx});
+        if (!tx.isSigned) expectSame(Op::BitNot, {u}, tx.width, rt, {tx});  // of a (uint N) input
         for (int k : {0, 1, 2, 7, 31, 63, 64, 100, 127})
           expectSame(Op::Shr, {u}, k, rt, {tx});
         for (int k : {0, 1, 5, 32, 64})

@@ -80,6 +80,7 @@ struct Val {
   i128 v = 0;
   std::string s;
   bool isStr = false;
+  int uintWidth = 0;  // N where the value is a (uint N) input's, named or through a Rex parameter
 };
 
 struct ParamVal {
@@ -138,7 +139,12 @@ private:
         out.isStr = true;
         out.s = r.text;
         return out;
-      case gen::Rex::Input: out.v = (*in_)[static_cast<size_t>(r.index)]; return out;
+      case gen::Rex::Input: {
+        out.v = (*in_)[static_cast<size_t>(r.index)];
+        const gen::InputSpec& spec = p_.inputs[static_cast<size_t>(r.index)];
+        if (spec.type == gen::Type::Int && !spec.isSigned) out.uintWidth = spec.width;
+        return out;
+      }
       case gen::Rex::Const:
         for (const auto& c : p_.consts)
           if (c.first == r.text) out.v = c.second;
@@ -154,13 +160,19 @@ private:
         out.v = a.value;
         return out;
       }
-      case gen::Rex::Call: return call(r, sc);
+      case gen::Rex::Call: {
+        Val v = call(r, sc);
+        v.uintWidth = 0;  // a call is an expression, even where its body is a parameter
+        return v;
+      }
       case gen::Rex::Op: break;
     }
     const std::string& op = r.text;
     std::vector<Val> a;
     if (op == "if") {  // a multiplexer: only the chosen side matters
-      return rex(*r.args[0], sc).v ? rex(*r.args[1], sc) : rex(*r.args[2], sc);
+      Val v = rex(*r.args[0], sc).v ? rex(*r.args[1], sc) : rex(*r.args[2], sc);
+      v.uintWidth = 0;  // an expression, whichever side it takes
+      return v;
     }
     for (const gen::RexP& x : r.args) a.push_back(rex(*x, sc));
     auto b = [](bool x) {
@@ -192,6 +204,8 @@ private:
     if (op == "bitand") return n(a[0].v & a[1].v);
     if (op == "bitor") return n(a[0].v | a[1].v);
     if (op == "bitxor") return n(a[0].v ^ a[1].v);
+    if (op == "bitnot")  // LANGUAGE.md: 2^N-1-a of a (uint N) input, else the exact -a-1
+      return n(a[0].uintWidth ? (static_cast<i128>(1) << a[0].uintWidth) - 1 - a[0].v : -a[0].v - 1);
     if (op == "=") return b(a[0].isStr ? a[0].s == a[1].s : a[0].v == a[1].v);
     if (op == "/=" || op == "!=") return b(a[0].isStr ? a[0].s != a[1].s : a[0].v != a[1].v);
     if (op == "<") return b(a[0].v < a[1].v);

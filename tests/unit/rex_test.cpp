@@ -87,7 +87,15 @@ TEST(Ops, ExactSemanticsThroughTheEvaluator) {
       {"(shr u8 2)", 0, 7, 1},
       {"(shl s8 3)", -3, 0, -24},
       {"(bitnot s8)", 5, 0, -6},   // -a-1 for a signed a
-      {"(bitnot u8)", 0, 5, 250},  // 2^8-1-a for a (uint 8)
+      {"(bitnot u8)", 0, 5, 250},  // 2^8-1-a for a (uint 8) input
+      {"(bitnot 4)", 0, 0, -5},    // a literal: the exact -a-1, not within its own 3 bits
+      {"(bitnot 0)", 0, 0, -1},
+      {"(bitand u8 (bitnot 4))", 0, 15, 11},  // clears bit 2 only
+      {"(bitand u8 (bitnot 4))", 0, 255, 251},
+      {"(bitnot (+ u8 1))", 0, 7, -9},        // an intermediate: -x-2
+      {"(bitnot (+ u8 0))", 0, 7, -8},        // still an expression, though it simplifies to u8
+      {"(bitnot (- u8 300))", 0, 0, 299},     // a negative operand: a non-negative result
+      {"(bitnot (bitnot u8))", 0, 9, -247},   // the outer one's operand is an expression
       {"(bitand s8 u8)", -1, 200, 200},
       {"(bitor s8 u8)", -128, 1, -127},
       {"(bitxor s8 u8)", -1, 255, -256},
@@ -104,6 +112,22 @@ TEST(Ops, ExactSemanticsThroughTheEvaluator) {
     Evaluator ev(*c->program);
     EXPECT_EQ(gapps::toString(ev.run({k.s8, k.u8, 0, 0, 0}).fields[1]), gapps::toString(k.want)) << k.expr;
   }
+}
+
+TEST(Ops, BitnotOfAUintInputThroughARexParameter) {
+  // LANGUAGE.md: "directly or through a Rex parameter": the parameter stands for
+  // the input, so the complement is within its 8 bits; an expression passed for
+  // the same parameter gets the exact -a-1.
+  const char* defs = "(defrex (inv v) (bitnot v))\n";
+  auto c = compile(prog(std::string(defs) + "(top-goal (and (do w (inv u8)) (do a (bitand (inv (+ s8 0)) 7))))"));
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  Evaluator ev(*c->program);
+  auto r = ev.run({-3, 5, 0, 0, 0});
+  EXPECT_EQ(gapps::toString(r.fields[1]), "250");
+  EXPECT_EQ(gapps::toString(r.fields[0]), "2");  // -(-3)-1 = 2, and 2 & 7
+  r = ev.run({12, 0, 0, 0, 0});
+  EXPECT_EQ(gapps::toString(r.fields[1]), "255");
+  EXPECT_EQ(gapps::toString(r.fields[0]), "3");  // -13 = ...10011, & 7 = 3
 }
 
 TEST(Types, BoolAndIntDoNotMix) {

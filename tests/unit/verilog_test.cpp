@@ -1,6 +1,6 @@
 // Unit tests of the Verilog backend (compiler/verilog.h, verilog_names.h):
-//   - names: legalization, keywords, reserved names, collisions, and that every
-//     suggested rename really compiles;
+//   - names: legalization, keywords renamed, generated names giving way to the
+//     user's, collisions, and that every suggested rename really compiles;
 //   - output: byte-identical for the same input; the port lists of both modules
 //     match the manifest;
 //   - meaning: Icarus Verilog runs the emitted circuit (registered top and core)
@@ -65,22 +65,85 @@ TEST(VerilogNames, Legalization) {
   EXPECT_EQ(legalizeIdentifier("plain_name9"), "plain_name9");
 }
 
-TEST(VerilogNames, KeywordsAndReserved) {
+TEST(VerilogNames, Keywords) {
   EXPECT_STREQ(keywordStandard("wire"), "Verilog-2005");
   EXPECT_STREQ(keywordStandard("logic"), "SystemVerilog");
+  EXPECT_STREQ(keywordStandard("dist"), "SystemVerilog");
   EXPECT_EQ(keywordStandard("wheel"), nullptr);
-  EXPECT_NE(reservedFor("clk", false), nullptr);
-  EXPECT_NE(reservedFor("t12", false), nullptr);
-  EXPECT_NE(reservedFor("t12_speech", false), nullptr);
-  EXPECT_NE(reservedFor("p3_x", false), nullptr);
-  EXPECT_NE(reservedFor("sel_any", false), nullptr);
-  EXPECT_NE(reservedFor("core_x", false), nullptr);
-  EXPECT_NE(reservedFor("cond", true), nullptr);
-  EXPECT_EQ(reservedFor("cond", false), nullptr);
-  EXPECT_EQ(reservedFor("t", false), nullptr);
-  EXPECT_EQ(reservedFor("tx1", false), nullptr);
-  EXPECT_EQ(reservedFor("p3", false), nullptr);
-  EXPECT_EQ(reservedFor("x1", false), nullptr);
+}
+
+// LANGUAGE.md, "The circuit": a keyword gets a trailing `_`, and the compiler's
+// own wires give way to the user's names, never the other way round.
+const char* kHostile = R"(
+(declare-inputs (dist (int 8)) (reg (uint 4)) (t0 bool) (t1 (int 4)) (p0-top-cond bool) (sel_any bool)
+                (clk bool) (core_x bool) (unused_bits bool))
+(declare-action-vector (output int) (error bool) (cond (int 4)) (wire string))
+(defgoalr (ach (go ?v)) (if (and t0 p0-top-cond) (do output ?v)))
+(top-goal (prio (if sel_any (and (do output (+ dist reg)) (do cond t1) (do wire "w")))
+                (if clk (and (do error true) (do output (- dist 1))))
+                (if (or core_x unused_bits) (ach (go 5)))
+                (do wire "idle")))
+)";
+
+TEST(VerilogNames, UserNamesAreNeverRefused) {
+  auto c = compileText("hostile.gapps", kHostile, {});
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  std::vector<Diagnostic> errs;
+  VerilogNames n = assignVerilogNames(*c->program, c->sources, &errs);
+  ASSERT_TRUE(errs.empty()) << errs[0].message;
+  EXPECT_EQ(n.inputs, (std::vector<std::string>{"dist_", "reg_", "t0", "t1", "p0_top_cond", "sel_any", "clk_",
+                                                "core_x", "unused_bits"}));
+  EXPECT_EQ(n.fields, (std::vector<std::string>{"output_", "error_", "cond", "wire_"}));
+  // The generated names moved out of the way: each class by one more '_'.
+  EXPECT_EQ(n.expr, "t_");
+  EXPECT_EQ(n.pair, "p_");
+  EXPECT_EQ(n.cond, "cond_");
+  EXPECT_EQ(n.sel, "sel__");
+  EXPECT_EQ(n.coreInst, "core_");
+  EXPECT_EQ(n.unused, "unused_bits_");
+  EXPECT_EQ(n.condWire(0).rfind("p_0_", 0), 0u) << n.condWire(0);
+  // One note per renamed source name, at its declaration.
+  std::set<std::string> noted;
+  for (const Diagnostic& d : n.renamed) {
+    EXPECT_EQ(d.severity, Severity::Note);
+    noted.insert(d.message.substr(0, d.message.find(" is port")));
+  }
+  EXPECT_EQ(noted, (std::set<std::string>{"input 'dist'", "input 'reg'", "input 'clk'", "field 'output'",
+                                          "field 'error'", "field 'wire'"}));
+
+  EmitResult r = emit(*c);
+  ASSERT_TRUE(r.ok()) << errorsOf(*c, r);
+  EXPECT_EQ(r.notes.size(), 6u);
+  EXPECT_TRUE(std::regex_search(r.verilog, std::regex(R"(input  wire signed \[7:0\] +dist_, +// dist: \(int 8\))")))
+      << r.verilog;
+  EXPECT_NE(r.verilog.find("wire sel__any"), std::string::npos);
+  EXPECT_NE(r.verilog.find(" core_ ("), std::string::npos);
+  EXPECT_EQ(r.verilog.find("wire t0 "), std::string::npos);
+  // The manifest maps every source name to its port.
+  nlohmann::json m = nlohmann::json::parse(r.manifest);
+  std::map<std::string, std::string> port;
+  for (const auto& p : m["ports"])
+    if (p.contains("source_name")) port[p["source_name"]] = p["name"];
+  EXPECT_EQ(port["dist"], "dist_");
+  EXPECT_EQ(port["error"], "error_");
+  EXPECT_EQ(port["p0-top-cond"], "p0_top_cond");
+  EXPECT_EQ(m["pairs"][0]["cond_wire"], n.condWire(0));
+}
+
+TEST(VerilogNames, AProgramWithoutSuchNamesKeepsTheUsualNames) {
+  auto c = compileText("robot.gapps", kSmall, {});
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  std::vector<Diagnostic> errs;
+  VerilogNames n = assignVerilogNames(*c->program, c->sources, &errs);
+  ASSERT_TRUE(errs.empty());
+  EXPECT_EQ(n.expr, "t");
+  EXPECT_EQ(n.pair, "p");
+  EXPECT_EQ(n.cond, "cond");
+  EXPECT_EQ(n.sel, "sel_");
+  EXPECT_EQ(n.coreInst, "core");
+  EXPECT_EQ(n.unused, "unused_bits");
+  EXPECT_TRUE(n.renamed.empty());
+  EXPECT_EQ(n.condWire(1), "p1_top_cond");
 }
 
 // `tmpl` is a program with `@` at every use of the offending name `bad`:
@@ -103,23 +166,15 @@ void expectNameError(const std::string& tmpl, const std::string& bad, const std:
   EXPECT_TRUE(r2.ok()) << "the suggestion '" << m[1].str() << "' does not work:\n" << errorsOf(*c2, r2);
 }
 
-TEST(VerilogNames, ErrorsWithWorkingSuggestions) {
-  expectNameError("(declare-inputs\n (@ bool))\n(declare-action-vector (a int))\n(top-goal (if @ (do a 1)))", "wire",
-                  "input 'wire' cannot be a Verilog port: 'wire' is a Verilog-2005 keyword", 2);
-  expectNameError("(declare-inputs (x bool))\n(declare-action-vector\n (@ int))\n(top-goal (do @ 1))", "logic",
-                  "'logic' is a SystemVerilog keyword", 3);
-  expectNameError("(declare-inputs\n (@ bool))\n(declare-action-vector (a int))\n(top-goal (if @ (do a 1)))", "clk",
-                  "reserved for the clock port", 2);
-  expectNameError("(declare-inputs\n (@ (int 4)))\n(declare-action-vector (a int))\n(top-goal (do a @))", "t5",
-                  "reserved for the expression wires", 2);
-  expectNameError("(declare-inputs (x bool))\n(declare-action-vector\n (@ int))\n(top-goal (do @ 1))", "cond",
-                  "reserved for the pair condition wires", 3);
-  expectNameError("(declare-inputs\n (@ bool))\n(declare-action-vector (a int))\n(top-goal (if @ (do a 1)))",
-                  "p1-x", "input 'p1-x' cannot be a Verilog port (its Verilog name is 'p1_x'): 'p1_x' is reserved", 2);
+TEST(VerilogNames, OnlyCollisionsAreErrorsWithWorkingSuggestions) {
   // Two source names, one Verilog name: the error is at the second, with a note at the first.
   expectNameError("(declare-inputs (a-b bool)\n (@ bool))\n(declare-action-vector (f int))\n"
                   "(top-goal (if (and a-b @) (do f 1)))",
                   "a_b", "input 'a_b' has the Verilog name 'a_b', already taken by 'a-b'", 2);
+  // A keyword's rename can meet a name of the user's.
+  expectNameError("(declare-inputs (reg bool)\n (@ bool))\n(declare-action-vector (f int))\n"
+                  "(top-goal (if (and reg @) (do f 1)))",
+                  "reg_", "input 'reg_' has the Verilog name 'reg_', already taken by 'reg'", 2);
   // An input and a field of the same name are fine in Gapps, not in one Verilog module.
   expectNameError("(declare-inputs (speed (int 8)))\n(declare-action-vector\n (@ int))\n(top-goal (do @ speed))",
                   "speed", "field 'speed' has the Verilog name 'speed', already taken by 'speed'", 3);
@@ -129,10 +184,12 @@ TEST(VerilogNames, ModuleName) {
   auto c = gapps::testing::compile("(module\n  reg)\n(declare-action-vector (a int))\n(top-goal (do a 1))");
   ASSERT_TRUE(c->ok()) << c->diags.render();
   EmitResult r = emit(*c);
-  ASSERT_FALSE(r.ok());
-  std::string msg = errorsOf(*c, r);
-  EXPECT_NE(msg.find("test.gapps:2:3: error: module name 'reg'"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("(module reg-ctl)"), std::string::npos) << msg;
+  ASSERT_TRUE(r.ok()) << errorsOf(*c, r);
+  EXPECT_EQ(r.moduleName, "reg_");
+  ASSERT_EQ(r.notes.size(), 1u);
+  EXPECT_EQ(r.notes[0].loc.line, 2);
+  EXPECT_NE(r.notes[0].message.find("module 'reg' is module 'reg_'"), std::string::npos) << r.notes[0].message;
+  EXPECT_NE(r.verilog.find("module reg__core ("), std::string::npos);
   auto c2 = gapps::testing::compile("(module robot-1)\n(declare-action-vector (a int))\n(top-goal (do a 1))");
   EmitResult r2 = emit(*c2);
   ASSERT_TRUE(r2.ok());
@@ -179,7 +236,6 @@ TEST(VerilogNames, PairGoalStems) {
   EXPECT_LE(longName.size(), 40u);
   EXPECT_EQ(longName.rfind("ach_a_very_long_goal_name", 0), 0u) << longName;
   EXPECT_NE(longName.back(), '_');
-  EXPECT_EQ(pairWireStem(12, "ach_at"), "p12_ach_at");
 }
 
 // The reduction gives each pair the head of its goal: kind and functor (Rex
