@@ -1,5 +1,6 @@
 cmake_minimum_required(VERSION 3.18)
-project(gapps CXX)
+# VERSION is what `gapps --version` prints and every generated file records.
+project(gapps VERSION 0.1.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -7,7 +8,14 @@ set(CMAKE_CXX_EXTENSIONS ON)  # __int128 for exact Rex values
 if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-add_compile_options(-Wall -Wextra -Werror)
+
+# Warnings are set per target (gapps_target_warnings); -Werror is an option so
+# that a newer compiler's new warning does not stop a user's build. `make build`
+# and `make test` turn it on.
+option(GAPPS_WERROR "treat compiler warnings as errors" OFF)
+function(gapps_target_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra $<$<BOOL:${GAPPS_WERROR}>:-Werror>)
+endfunction()
 
 option(GAPPS_SANITIZE "build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 if(GAPPS_SANITIZE)
@@ -21,105 +29,54 @@ if(GAPPS_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# Every library is linked into the co-simulation harness, a shared library.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(GTest REQUIRED)
 # Abseil's flat hash maps: the reduction's caches and memo hold millions of entries;
 # std::unordered_map's node per entry was a malloc each and a cache miss per lookup.
 find_package(absl REQUIRED)
-
-# The compiler as a library: the driver, the tests and the co-simulation harness link it.
-file(GLOB GAPPS_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/compiler/*.cpp)
-add_library(gapps_core STATIC ${GAPPS_CORE_SOURCES})
-target_include_directories(gapps_core PUBLIC ${CMAKE_SOURCE_DIR}/compiler)
-target_link_libraries(gapps_core PUBLIC fmt::fmt nlohmann_json::nlohmann_json absl::flat_hash_map absl::flat_hash_set absl::hash absl::inlined_vector)
-# Z3 (Debian libz3-dev) decides `gapps check` and `-O`; only smt/check/optimize use its headers.
+# Z3 (Debian libz3-dev) decides `gapps check` and `-O`: compiler/analysis alone links it.
 find_library(Z3_LIB z3 REQUIRED)
 find_path(Z3_INCLUDE_DIR z3++.h REQUIRED)
-target_include_directories(gapps_core PRIVATE ${Z3_INCLUDE_DIR})
-target_link_libraries(gapps_core PRIVATE ${Z3_LIB})
-
-# Co-simulation (sim/): vectors, model sources and test benches for the driver and the tests;
-# and the harness, a shared library that every Verilator model `gapps cosim` builds links, so
-# that a model always runs this build's evaluator and a change to it rebuilds no model.
-file(GLOB GAPPS_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sim/*.cpp)
-list(REMOVE_ITEM GAPPS_SIM_SOURCES ${CMAKE_SOURCE_DIR}/sim/harness.cpp)
-add_library(gapps_sim STATIC ${GAPPS_SIM_SOURCES})
-target_include_directories(gapps_sim PUBLIC ${CMAKE_SOURCE_DIR}/sim)
-target_link_libraries(gapps_sim PUBLIC gapps_core)
-set_target_properties(gapps_core gapps_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
-add_library(gapps_harness SHARED ${CMAKE_SOURCE_DIR}/sim/harness.cpp)
-target_link_libraries(gapps_harness PRIVATE gapps_sim gapps_core CLI11::CLI11)
-
-file(GLOB GAPPS_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/compiler/driver/*.cpp)
-add_executable(gapps ${GAPPS_DRIVER_SOURCES})
-target_link_libraries(gapps PRIVATE gapps_core CLI11::CLI11)
-target_compile_definitions(gapps PRIVATE GAPPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# What `gapps cosim` links a model with (compiler/driver/cosim_model.cpp): this build's harness.
-target_link_libraries(gapps PRIVATE gapps_sim)
-add_dependencies(gapps gapps_harness)
-set(GAPPS_SIM_SANITIZE "")
-if(GAPPS_SANITIZE OR GAPPS_FUZZ)
-  set(GAPPS_SIM_SANITIZE "-fsanitize=address,undefined")
-endif()
-target_compile_definitions(gapps PRIVATE GAPPS_HARNESS_LIB="$<TARGET_FILE:gapps_harness>"
-  GAPPS_SIM_LINK_EXTRA="${GAPPS_SIM_SANITIZE}" GAPPS_SIM_CXX="${CMAKE_CXX_COMPILER}")
-
-# The program generator (tests/gen): the property test, `gapps-gen` and the reduction benchmark.
-add_library(gapps_gen STATIC ${CMAKE_SOURCE_DIR}/tests/gen/gen.cpp)
-target_include_directories(gapps_gen PUBLIC ${CMAKE_SOURCE_DIR}/tests/gen)
-add_executable(gapps-gen ${CMAKE_SOURCE_DIR}/tests/gen/gapps_gen_main.cpp)
-target_link_libraries(gapps-gen PRIVATE gapps_gen gapps_core CLI11::CLI11)
-add_executable(gapps_reduce_bench ${CMAKE_SOURCE_DIR}/bench/reduce_bench.cpp ${CMAKE_SOURCE_DIR}/compiler/driver/jemalloc_conf.cpp)
-target_link_libraries(gapps_reduce_bench PRIVATE gapps_core)
 # jemalloc (Debian libjemalloc-dev) for the tool and the benchmark, with transparent
 # huge pages (compiler/driver/jemalloc_conf.cpp says why). Not in the sanitizer
 # builds, whose runtimes bring their own allocator.
 if(NOT GAPPS_SANITIZE AND NOT GAPPS_FUZZ)
   find_library(JEMALLOC_LIB jemalloc REQUIRED)
-  target_link_libraries(gapps PRIVATE ${JEMALLOC_LIB})
+endif()
+
+# The compiler, a library per phase (compiler/CMakeLists.txt lists them in
+# pipeline order), then the co-simulation library and harness (sim/).
+add_subdirectory(compiler)
+add_subdirectory(sim)
+add_subdirectory(compiler/driver)
+
+# The program generator (tests/gen): the property test, `gapps-gen` and the reduction benchmark.
+add_library(gapps_gen STATIC tests/gen/gen.cpp)
+gapps_target_warnings(gapps_gen)
+target_include_directories(gapps_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/gen)
+target_link_libraries(gapps_gen PUBLIC gapps_support)
+add_executable(gapps-gen tests/gen/gapps_gen_main.cpp)
+gapps_target_warnings(gapps-gen)
+target_link_libraries(gapps-gen PRIVATE gapps_gen gapps_support CLI11::CLI11)
+add_executable(gapps_reduce_bench bench/reduce_bench.cpp compiler/driver/jemalloc_conf.cpp)
+gapps_target_warnings(gapps_reduce_bench)
+target_link_libraries(gapps_reduce_bench PRIVATE gapps_pipeline)
+if(NOT GAPPS_SANITIZE AND NOT GAPPS_FUZZ)
   target_link_libraries(gapps_reduce_bench PRIVATE ${JEMALLOC_LIB})
 endif()
 
-enable_testing()
-file(GLOB GAPPS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/unit/*.cpp)
-add_executable(gapps_tests ${GAPPS_TEST_SOURCES})
-target_link_libraries(gapps_tests PRIVATE gapps_core GTest::gtest GTest::gtest_main)
-target_link_libraries(gapps_tests PRIVATE gapps_gen)
-target_link_libraries(gapps_tests PRIVATE gapps_sim)
-target_compile_definitions(gapps_tests PRIVATE GAPPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-include(GoogleTest)
-gtest_discover_tests(gapps_tests DISCOVERY_TIMEOUT 60)
+include(CTest)  # BUILD_TESTING: GoogleTest is needed only for the tests
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
 
-add_test(NAME hdl_selectors COMMAND ${CMAKE_SOURCE_DIR}/tests/hdl/check_selectors.sh)
-add_test(NAME golden COMMAND ${CMAKE_SOURCE_DIR}/tests/golden/run.sh $<TARGET_FILE:gapps>)
-add_test(NAME cli COMMAND ${CMAKE_SOURCE_DIR}/tests/cli/run.sh $<TARGET_FILE:gapps>)
-add_test(NAME check_cli COMMAND ${CMAKE_SOURCE_DIR}/tests/check/run.sh $<TARGET_FILE:gapps>)
-# Co-simulation (tests/cosim): Verilator against the evaluator, Icarus test benches. Built
-# models are cached in the build directory, so a second run skips the Verilator builds.
-foreach(t rules corrupt random)
-  add_test(NAME cosim_${t} COMMAND ${CMAKE_SOURCE_DIR}/tests/cosim/${t}.sh $<TARGET_FILE:gapps>
-    ${CMAKE_BINARY_DIR}/cosim-cache $<TARGET_FILE:gapps-gen>)
-endforeach()
-add_test(NAME cosim_testbench COMMAND ${CMAKE_SOURCE_DIR}/tests/cosim/testbench.sh $<TARGET_FILE:gapps>)
-set_tests_properties(cosim_rules cosim_corrupt cosim_random cosim_testbench PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
-# The Verilog backend: golden output of two examples; lint (3 tools x 2 selectors) of every example and generated programs.
-add_test(NAME verilog_golden COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/golden.sh $<TARGET_FILE:gapps>)
-# Names a user may choose that are Verilog keywords or look like the compiler's own wires.
-add_test(NAME verilog_names COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/names.sh $<TARGET_FILE:gapps>
-  ${CMAKE_BINARY_DIR}/cosim-cache)
-set_tests_properties(verilog_names PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
-add_test(NAME verilog_lint COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/lint.sh $<TARGET_FILE:gapps> $<TARGET_FILE:gapps-gen>)
-# Synthesis and formal equivalence with yosys/nextpnr (tests/synth): about a minute each.
-foreach(t synth equiv)
-  add_test(NAME synth_${t} COMMAND ${CMAKE_SOURCE_DIR}/tests/synth/${t}.sh $<TARGET_FILE:gapps>)
-  set_tests_properties(synth_${t} PROPERTIES TIMEOUT 600)
-endforeach()
 if(GAPPS_FUZZ)
-  add_executable(fuzz_compile ${CMAKE_SOURCE_DIR}/fuzz/fuzz_compile.cpp)
-  target_link_libraries(fuzz_compile PRIVATE gapps_core)
+  add_executable(fuzz_compile fuzz/fuzz_compile.cpp)
+  target_link_libraries(fuzz_compile PRIVATE gapps_pipeline)
   target_link_options(fuzz_compile PRIVATE -fsanitize=fuzzer)
-  target_compile_definitions(fuzz_compile PRIVATE GAPPS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(fuzz_compile PRIVATE GAPPS_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 endif()

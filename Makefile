@@ -14,7 +14,7 @@ deps:
 	@bash scripts/install-deps.sh
 
 $(BUILD)/Makefile: CMakeLists.txt
-	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release >/dev/null
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGAPPS_WERROR=ON >/dev/null
 
 build: deps $(BUILD)/Makefile
 	cmake --build $(BUILD) -j $(JOBS)
@@ -34,14 +34,14 @@ test: build
 # several times the cost.
 ASAN_SKIP ?= cosim_|synth_|verilog_lint|verilog_names|VerilogSim|hdl_selectors
 test-asan: deps
-	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DGAPPS_SANITIZE=ON >/dev/null
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DGAPPS_SANITIZE=ON -DGAPPS_WERROR=ON >/dev/null
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
 	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j $(JOBS) -E '$(ASAN_SKIP)'
 
 # libFuzzer over compileText (clang, ASan+UBSan): `make fuzz FUZZ_SECONDS=N` keeps its
 # corpus in $(FUZZ_BUILD)/corpus; `make test-fuzz` runs 60 s from the seeds only.
 $(FUZZ_BUILD)/Makefile: CMakeLists.txt
-	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAPPS_FUZZ=ON >/dev/null
+	CC=clang CXX=clang++ cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGAPPS_FUZZ=ON -DGAPPS_WERROR=ON >/dev/null
 
 fuzz: deps $(FUZZ_BUILD)/Makefile
 	cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz_compile

@@ -25,8 +25,9 @@
 #include <utility>
 #include <vector>
 
-#include "compile.h"
-#include "cli_parse.h"
+#include "frontend/frontend.h"
+#include "pipeline/compile.h"
+#include "support/cli_parse.h"
 
 namespace {
 

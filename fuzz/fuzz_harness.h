@@ -22,8 +22,8 @@
 #include <string>
 #include <vector>
 
-#include "compile.h"
-#include "eval.h"
+#include "pipeline/compile.h"
+#include "ir/eval.h"
 
 #ifndef GAPPS_SOURCE_DIR
 #error "GAPPS_SOURCE_DIR must be defined (the fixtures of fuzz/include/ are found through it)"

@@ -1,10 +1,10 @@
 // Generation of the wrapper, glue and configuration of a co-simulation model:
 // see glue.h. The glue's C++ is a fixed template with the port list filled in.
-#include "glue.h"
+#include "sim/glue.h"
 
 #include <fmt/format.h>
 
-#include "verilog.h"
+#include "verilog/verilog.h"
 
 namespace gapps::sim {
 

@@ -15,8 +15,8 @@
 
 #include <string>
 
-#include "program.h"
-#include "verilog_names.h"
+#include "ir/program.h"
+#include "verilog/verilog_names.h"
 
 namespace gapps::sim {
 

@@ -52,15 +52,15 @@
 #include <mutex>
 #include <thread>
 
-#include "compile.h"
-#include "eval.h"
-#include "hash.h"
-#include "model.h"
-#include "optimize.h"
-#include "vectors.h"
-#include "verilog.h"
-#include "verilog_names.h"
-#include "cli_parse.h"
+#include "pipeline/compile.h"
+#include "ir/eval.h"
+#include "sim/hash.h"
+#include "sim/model.h"
+#include "analysis/optimize.h"
+#include "sim/vectors.h"
+#include "verilog/verilog.h"
+#include "verilog/verilog_names.h"
+#include "support/cli_parse.h"
 
 namespace gapps::sim {
 

@@ -1,5 +1,5 @@
 // Content hashes: see hash.h.
-#include "hash.h"
+#include "sim/hash.h"
 
 #include <fmt/format.h>
 

@@ -4,7 +4,7 @@
 // t+5, check at t+6, falling edge at t+10), so it needs nothing beyond
 // Verilog-2005 and reads the same under every simulator. Comparisons use !==
 // so that an X or Z output counts as a mismatch.
-#include "testbench.h"
+#include "sim/testbench.h"
 
 #include <fmt/format.h>
 
@@ -12,10 +12,10 @@
 #include <map>
 #include <set>
 
-#include "eval.h"
-#include "vectors.h"
-#include "verilog.h"
-#include "verilog_names.h"
+#include "ir/eval.h"
+#include "sim/vectors.h"
+#include "verilog/verilog.h"
+#include "verilog/verilog_names.h"
 
 namespace gapps::sim {
 

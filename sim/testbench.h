@@ -18,8 +18,8 @@
 #include <cstdint>
 #include <string>
 
-#include "program.h"
-#include "verilog_names.h"
+#include "ir/program.h"
+#include "verilog/verilog_names.h"
 
 namespace gapps::sim {
 

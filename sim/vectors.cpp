@@ -1,5 +1,5 @@
 // Corner and random input vectors: see vectors.h.
-#include "vectors.h"
+#include "sim/vectors.h"
 
 #include <fmt/format.h>
 

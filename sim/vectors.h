@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "module.h"
+#include "ir/module.h"
 
 namespace gapps::sim {
 

@@ -3,9 +3,9 @@
 // proof that the optimised program behaves the same.
 #include <iostream>
 
-#include "../check.h"
-#include "../optimize.h"
-#include "commands.h"
+#include "analysis/check.h"
+#include "analysis/optimize.h"
+#include "driver/commands.h"
 
 namespace gapps::driver {
 

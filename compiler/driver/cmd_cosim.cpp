@@ -19,14 +19,14 @@
 #include <cstring>
 #include <iostream>
 
-#include "../../sim/glue.h"
-#include "../../sim/hash.h"
-#include "../eda.h"
-#include "../optimize.h"
-#include "../verilog.h"
-#include "../verilog_names.h"
-#include "commands.h"
-#include "cosim_model.h"
+#include "sim/glue.h"
+#include "sim/hash.h"
+#include "eda/eda.h"
+#include "analysis/optimize.h"
+#include "verilog/verilog.h"
+#include "verilog/verilog_names.h"
+#include "driver/commands.h"
+#include "driver/cosim_model.h"
 
 extern char** environ;
 

@@ -5,10 +5,10 @@
 
 #include <iostream>
 
-#include "../optimize.h"
-#include "../output.h"
-#include "../verilog.h"
-#include "commands.h"
+#include "analysis/optimize.h"
+#include "support/output.h"
+#include "verilog/verilog.h"
+#include "driver/commands.h"
 
 namespace gapps::driver {
 

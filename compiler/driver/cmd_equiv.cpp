@@ -9,10 +9,10 @@
 #include <iostream>
 #include <regex>
 
-#include "../eda.h"
-#include "../equiv.h"
-#include "commands.h"
-#include "emit_both.h"
+#include "eda/eda.h"
+#include "eda/equiv.h"
+#include "driver/commands.h"
+#include "driver/emit_both.h"
 
 namespace gapps::driver {
 

@@ -6,8 +6,8 @@
 #include <iostream>
 #include <sstream>
 
-#include "../eval.h"
-#include "commands.h"
+#include "ir/eval.h"
+#include "driver/commands.h"
 
 namespace gapps::driver {
 

@@ -1,8 +1,8 @@
 // `gapps reduce FILE`: the reduced program on stdout (see printProgram).
 #include <iostream>
 
-#include "../optimize.h"
-#include "commands.h"
+#include "analysis/optimize.h"
+#include "driver/commands.h"
 
 namespace gapps::driver {
 

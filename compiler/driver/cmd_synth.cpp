@@ -8,12 +8,12 @@
 #include <filesystem>
 #include <iostream>
 
-#include "../eda.h"
-#include "../optimize.h"
-#include "../output.h"
-#include "../synth.h"
-#include "commands.h"
-#include "emit_both.h"
+#include "eda/eda.h"
+#include "analysis/optimize.h"
+#include "support/output.h"
+#include "eda/synth.h"
+#include "driver/commands.h"
+#include "driver/emit_both.h"
 
 namespace gapps::driver {
 

@@ -7,11 +7,11 @@
 
 #include <iostream>
 
-#include "../../sim/testbench.h"
-#include "../output.h"
-#include "../verilog.h"
-#include "../verilog_names.h"
-#include "commands.h"
+#include "sim/testbench.h"
+#include "support/output.h"
+#include "verilog/verilog.h"
+#include "verilog/verilog_names.h"
+#include "driver/commands.h"
 
 namespace gapps::driver {
 

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "../compile.h"
+#include "pipeline/compile.h"
 
 namespace gapps::driver {
 

@@ -1,11 +1,13 @@
 // Shared options of the gapps commands: see commands.h.
 #include <iostream>
 
-#include "commands.h"
+#include "driver/commands.h"
 
 namespace gapps::driver {
 
-const char* const kVersion = "0.1.0";
+// The project's VERSION (CMakeLists.txt): what `gapps --version` prints and
+// every generated file records.
+const char* const kVersion = GAPPS_VERSION;
 
 void addCommonOptions(CLI::App* sub, CommonOptions& o) {
   sub->add_option("FILE", o.file, "the .gapps program")->required();

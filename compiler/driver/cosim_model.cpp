@@ -7,7 +7,7 @@
 // runs this build's harness and evaluator: they are not part of the cache key,
 // and a change to them rebuilds no model. The seam between the model and the
 // harness is sim/model.h, whose text is part of the key.
-#include "cosim_model.h"
+#include "driver/cosim_model.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -21,10 +21,10 @@
 #include <sstream>
 #include <vector>
 
-#include "../eda.h"
-#include "../output.h"
-#include "../../sim/hash.h"
-#include "commands.h"
+#include "eda/eda.h"
+#include "support/output.h"
+#include "sim/hash.h"
+#include "driver/commands.h"
 
 #if !defined(GAPPS_HARNESS_LIB) || !defined(GAPPS_SIM_LINK_EXTRA) || !defined(GAPPS_SIM_CXX)
 #error "CMakeLists.txt passes GAPPS_HARNESS_LIB, GAPPS_SIM_LINK_EXTRA and GAPPS_SIM_CXX to the gapps target"

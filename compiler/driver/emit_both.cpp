@@ -1,5 +1,5 @@
 // Emission into per-selector directories: see emit_both.h.
-#include "emit_both.h"
+#include "driver/emit_both.h"
 
 #include <fmt/format.h>
 
@@ -7,8 +7,8 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "../output.h"
-#include "commands.h"
+#include "support/output.h"
+#include "driver/commands.h"
 
 namespace gapps::driver {
 

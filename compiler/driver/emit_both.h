@@ -5,9 +5,9 @@
 #include <string>
 #include <vector>
 
-#include "../board.h"
-#include "../compile.h"
-#include "../verilog.h"
+#include "eda/board.h"
+#include "pipeline/compile.h"
+#include "verilog/verilog.h"
 
 namespace gapps::driver {
 

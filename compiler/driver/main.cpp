@@ -2,8 +2,8 @@
 // one command; the commands are registered by their own files (cmd_*.cpp).
 #include <iostream>
 
-#include "commands.h"
-#include "../cli_parse.h"
+#include "driver/commands.h"
+#include "support/cli_parse.h"
 
 int main(int argc, char** argv) {
   using namespace gapps::driver;

@@ -8,8 +8,8 @@
 #include <iostream>
 
 #include "gen.h"
-#include "output.h"
-#include "cli_parse.h"
+#include "support/output.h"
+#include "support/cli_parse.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"gapps-gen: writes a random or benchmark Gapps program, deterministic per seed"};

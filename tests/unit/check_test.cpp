@@ -13,15 +13,15 @@
 #include <filesystem>
 #include <random>
 
-#include "check.h"
-#include "compile.h"
-#include "equiv.h"
-#include "eval.h"
+#include "analysis/check.h"
+#include "pipeline/compile.h"
+#include "eda/equiv.h"
+#include "ir/eval.h"
 #include "gen.h"
-#include "optimize.h"
-#include "output.h"
-#include "smt.h"
-#include "verilog.h"
+#include "analysis/optimize.h"
+#include "support/output.h"
+#include "analysis/smt.h"
+#include "verilog/verilog.h"
 
 using namespace gapps;
 

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <random>
 
-#include "compile.h"
-#include "eval.h"
+#include "pipeline/compile.h"
+#include "ir/eval.h"
 #include "gen.h"
 
 using namespace gapps;

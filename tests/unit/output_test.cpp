@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "output.h"
+#include "support/output.h"
 
 namespace fs = std::filesystem;
 

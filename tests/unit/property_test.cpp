@@ -52,8 +52,8 @@
 #include <set>
 #include <sstream>
 
-#include "compile.h"
-#include "eval.h"
+#include "pipeline/compile.h"
+#include "ir/eval.h"
 #include "gen.h"
 
 namespace {

@@ -5,11 +5,11 @@
 #include <set>
 #include <sstream>
 
-#include "../../sim/glue.h"
-#include "../../sim/hash.h"
-#include "../../sim/testbench.h"
-#include "../../sim/vectors.h"
-#include "verilog.h"
+#include "sim/glue.h"
+#include "sim/hash.h"
+#include "sim/testbench.h"
+#include "sim/vectors.h"
+#include "verilog/verilog.h"
 #include "test_util.h"
 
 using namespace gapps::testing;

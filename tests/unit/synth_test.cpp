@@ -10,10 +10,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "board.h"
-#include "eda.h"
-#include "equiv.h"
-#include "synth.h"
+#include "eda/board.h"
+#include "eda/eda.h"
+#include "eda/equiv.h"
+#include "eda/synth.h"
 
 namespace fs = std::filesystem;
 using namespace gapps;

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "compile.h"
-#include "eval.h"
+#include "pipeline/compile.h"
+#include "ir/eval.h"
 
 namespace gapps::testing {
 

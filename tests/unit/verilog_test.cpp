@@ -23,11 +23,11 @@
 #include <set>
 #include <sstream>
 
-#include "eval.h"
+#include "ir/eval.h"
 #include "gen.h"
 #include "test_util.h"
-#include "verilog.h"
-#include "verilog_names.h"
+#include "verilog/verilog.h"
+#include "verilog/verilog_names.h"
 
 namespace fs = std::filesystem;
 using namespace gapps;

@@ -1,0 +1,54 @@
+# The compiler, one library per phase, in pipeline order (docs/architecture.md):
+#
+#   support   files, locations, diagnostics, exact integers, atomic writes
+#   ir        the data the phases hand on: compile-time terms, the checked Module,
+#             the expression DAG, the reduced Program, the reference evaluator
+#   frontend  source text -> Module                     (support, ir)
+#   reduce    Module -> Program: goal reduction, Rex lowering  (ir)
+#   analysis  Program -> findings, -O: Z3 on the DAG    (ir; the only user of Z3)
+#   verilog   Program -> Verilog and its manifest       (ir)
+#   eda       yosys, nextpnr, icepack, Verilator runs: synthesis, equivalence, boards
+#   pipeline  file + options -> Program -> circuit: the one path every command takes
+#
+# Each library names only what it includes and links; no directory globbing.
+set(GAPPS_COMPILER_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+function(gapps_library name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(${name} STATIC ${L_SOURCES})
+  gapps_target_warnings(${name})
+  target_include_directories(${name} PUBLIC ${GAPPS_COMPILER_DIR})
+  if(L_PUBLIC)
+    target_link_libraries(${name} PUBLIC ${L_PUBLIC})
+  endif()
+  if(L_PRIVATE)
+    target_link_libraries(${name} PRIVATE ${L_PRIVATE})
+  endif()
+endfunction()
+
+gapps_library(gapps_support
+  SOURCES support/source.cpp support/int128.cpp support/output.cpp
+  PUBLIC fmt::fmt)
+gapps_library(gapps_ir
+  SOURCES ir/term.cpp ir/module.cpp ir/expr.cpp ir/program.cpp ir/eval.cpp
+  PUBLIC gapps_support absl::flat_hash_map absl::flat_hash_set absl::hash absl::inlined_vector)
+gapps_library(gapps_frontend
+  SOURCES frontend/reader.cpp frontend/frontend.cpp
+  PUBLIC gapps_ir)
+gapps_library(gapps_reduce
+  SOURCES reduce/lower_rex.cpp reduce/reduce.cpp
+  PUBLIC gapps_ir)
+gapps_library(gapps_analysis
+  SOURCES analysis/smt.cpp analysis/check.cpp analysis/optimize.cpp
+  PUBLIC gapps_ir ${Z3_LIB})
+target_include_directories(gapps_analysis PUBLIC ${Z3_INCLUDE_DIR})
+gapps_library(gapps_verilog
+  SOURCES verilog/verilog_names.cpp verilog/verilog.cpp
+  PUBLIC gapps_ir
+  PRIVATE nlohmann_json::nlohmann_json)
+gapps_library(gapps_eda
+  SOURCES eda/eda.cpp eda/board.cpp eda/synth.cpp eda/equiv.cpp
+  PUBLIC gapps_support
+  PRIVATE nlohmann_json::nlohmann_json)
+gapps_library(gapps_pipeline
+  SOURCES pipeline/compile.cpp
+  PUBLIC gapps_frontend gapps_reduce)

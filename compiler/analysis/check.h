@@ -1,0 +1,85 @@
+// `gapps check`: what an SMT solver can prove about a reduced program.
+//
+// Three analyses, on the exact bit-vector meaning of the conditions over the
+// declared input types (smt.h), decided by Z3:
+//   completeness  the program strongly satisfies its goal when some condition
+//                 holds for every input, so that `error` is never 1; if not, a
+//                 counterexample input vector, replayed through the evaluator;
+//   dead pairs    a pair that can never be chosen: its condition is
+//                 unsatisfiable, or every input satisfying it satisfies an
+//                 earlier pair's (the selector takes the first true pair); the
+//                 live pairs get a witness vector, also replayed;
+//   empty goals   goals that reduced to nothing (Program::emptyGoals).
+// Every query has a time budget; one that runs out is "unknown", never a hang.
+// The solver's answers are checked where they can be: each model (counterexample
+// or witness) is run through the reference evaluator, and a disagreement is
+// reported as an internal error rather than trusted.
+//
+// This header does not include Z3: the rest of the compiler only sees results.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ir/program.h"
+#include "support/source.h"
+
+namespace gapps {
+
+struct CheckOptions {
+  unsigned timeoutMs = 10000;  // per solver query; 0: no limit
+};
+
+enum class Verdict { Holds, Fails, Unknown };
+
+enum class PairStatus {
+  Live,      // some input chooses it (witness)
+  Unsat,     // its condition is never true
+  Shadowed,  // whenever it is true, an earlier pair is true
+  Dead,      // one of the two, not analysed further (many dead pairs: see check.cpp, kExplain)
+  Unknown,   // the budget ran out
+};
+
+struct PairCheck {
+  PairStatus status = PairStatus::Unknown;
+  std::vector<size_t> shadowers;  // Shadowed: earlier pairs that together cover it (empty: not explained)
+  std::vector<i128> witness;      // Live: an input vector that chooses it
+};
+
+struct CheckResult {
+  Verdict complete = Verdict::Unknown;  // Holds: `error` is never 1
+  std::vector<i128> counterexample;     // Fails: no condition holds for these inputs
+  std::vector<PairCheck> pairs;
+  std::vector<EmptyGoal> emptyGoals;        // deduplicated, in source order
+  std::vector<std::string> internalErrors;  // the evaluator contradicted the solver: a bug in gapps
+  int queries = 0;
+  int unknowns = 0;
+  double seconds = 0;
+
+  size_t deadCount() const;
+  // Anything `--strict` fails on: incompleteness, dead pairs, empty goals, unknowns.
+  bool anyFinding() const;
+};
+
+CheckResult checkProgram(const Program& p, const CheckOptions& o);
+
+// The report `gapps check` prints: one `file:line:col: kind: message` line per
+// finding (with `note:` lines), then a summary line.
+std::string formatCheck(const Program& p, const SourceManager& sm, const CheckResult& r);
+
+// "name=value name=value ..." for an input vector.
+std::string formatInputs(const Program& p, const std::vector<i128>& in);
+
+// Formal equivalence of two programs over the same module (same inputs and
+// fields): for every input vector, the same stored field values and the same
+// `error`. Fails comes with a distinguishing input vector.
+struct EquivResult {
+  Verdict equal = Verdict::Unknown;
+  std::vector<i128> counterexample;
+};
+EquivResult checkEquivalent(const Program& a, const Program& b, const CheckOptions& o);
+
+// The version of the solver, for reports.
+std::string solverVersion();
+
+}  // namespace gapps

@@ -1,0 +1,78 @@
+// The exact meaning of ExprDag nodes as Z3 bit-vector and Boolean terms.
+//
+// This is the only header that includes Z3; `check` and `-O` (check.cpp,
+// optimize.cpp) are built on it and the rest of the compiler never sees Z3.
+//
+// Encoding, exact under the integer semantics of LANGUAGE.md (ExprDag::apply):
+//   bool node            -> a Z3 Bool
+//   int node, range R    -> a bit-vector of reprWidth(R) = the two's complement
+//                           width of R (an unsigned 64-bit range takes 65 bits),
+//                           holding the mathematical value exactly
+//   string node          -> a 32-bit vector holding the string's global id
+//   input (int N)/(uint N) -> a variable of N bits, sign/zero-extended
+// Each integer operation sign-extends its operands to a working width W at least
+// as large as every operand's and the result's representation, computes there,
+// and truncates to the result's width. That is exact: + - * neg are ring
+// operations modulo 2^W and the true result fits in W bits; bitand/bitor/bitxor
+// commute with sign extension; comparisons, min, max, abs and if are exact on
+// exactly represented operands; shl and shr are concatenation with zeros and
+// bit extraction with sign extension (shr is floor division by 2^k, as the
+// evaluator's arithmetic shift); bitnot is ~ on W bits (-a-1), or, of a
+// (uint N) input, the subtraction 2^N-1-a. Cost: one Z3 term per node, memoised, so linear in the DAG.
+#pragma once
+
+#include <z3++.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ir/program.h"
+
+namespace gapps {
+
+// Width of the exact two's complement representation of a range (1..65).
+int reprWidth(const ValueType& t);
+
+// The input variables of a module, shared by every encoder in one context (so
+// that two programs over the same inputs can be compared): input i is the Bool
+// or N-bit vector named after it.
+std::vector<z3::expr> makeInputVars(z3::context& ctx, const Module& m);
+
+class SmtEncoder {
+public:
+  SmtEncoder(z3::context& ctx, const ExprDag& dag, std::vector<z3::expr> inputs);
+
+  // A bool node as a Z3 Bool.
+  z3::expr boolean(NodeId n);
+  // An int node as a bit-vector of reprWidth(its type) bits; a string node as
+  // its 32-bit global id.
+  z3::expr value(NodeId n);
+  // An int node sign-extended (or truncated) to w bits.
+  z3::expr valueAt(NodeId n, int w);
+  // The value stored in field f of `p` when it is given node a (a == kNoNode:
+  // the field's default): an int field's width in bits (wrapped, as a store
+  // wraps), a bool field's Bool, a string field's table index (32 bits).
+  // `p.dag` must be the DAG this encoder encodes.
+  z3::expr stored(const Program& p, size_t f, NodeId a);
+
+  // The value of input i in a model (bools 0/1), as the evaluator takes it.
+  i128 inputValue(const z3::model& m, size_t i) const;
+  std::vector<i128> inputVector(const z3::model& m) const;
+
+  static constexpr int kStrWidth = 32;
+
+private:
+  z3::expr encode(NodeId n);
+  z3::expr bvConst(i128 v, int w);
+
+  z3::context& ctx_;
+  const ExprDag& dag_;
+  std::vector<z3::expr> inputs_;
+  std::vector<std::optional<z3::expr>> memo_;  // grows with the DAG (optimize adds nodes)
+};
+
+// Sign-extends or truncates a bit-vector of `from` bits to `to` bits.
+z3::expr resizeBv(const z3::expr& e, int from, int to);
+
+}  // namespace gapps

@@ -1,0 +1,360 @@
+// The reference evaluator: see eval.h. Per vector O(nodes the result needs):
+// the conditions up to the first true one and that pair's action.
+#include "ir/eval.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace gapps {
+
+Evaluator::Step Evaluator::compile(Op op, i128 k, const ValueType& type, const std::vector<ValueType>& argTypes,
+                                   const std::vector<uint32_t>& args, uint32_t dst, std::vector<uint32_t>& argSlots,
+                                   std::vector<Slow>& slow) {
+  auto arg = [&](size_t j) { return j < args.size() ? args[j] : 0u; };
+  Step s{Kind::Apply, dst, arg(0), arg(1), arg(2)};
+  const bool smallShift = k >= 0 && k <= 127;
+  switch (op) {
+    case Op::Input: s.kind = Kind::Input; s.a = static_cast<uint32_t>(k); return s;
+    case Op::Add: s.kind = Kind::Add; return s;
+    case Op::Sub: s.kind = Kind::Sub; return s;
+    case Op::Neg: s.kind = Kind::Neg; return s;
+    case Op::Mul: s.kind = Kind::Mul; return s;
+    case Op::Abs: s.kind = Kind::Abs; return s;
+    case Op::Min: s.kind = Kind::Min; return s;
+    case Op::Max: s.kind = Kind::Max; return s;
+    case Op::Shl:
+    case Op::Shr:
+      if (!smallShift) break;
+      s.kind = op == Op::Shl ? Kind::Shl : Kind::Shr;
+      s.b = static_cast<uint32_t>(k);
+      return s;
+    case Op::BitAnd: s.kind = Kind::BitAnd; return s;
+    case Op::BitOr: s.kind = Kind::BitOr; return s;
+    case Op::BitXor: s.kind = Kind::BitXor; return s;
+    case Op::Eq: s.kind = Kind::Eq; return s;
+    case Op::Ne: s.kind = Kind::Ne; return s;
+    case Op::Lt: s.kind = Kind::Lt; return s;
+    case Op::Le: s.kind = Kind::Le; return s;
+    case Op::And:
+    case Op::Or:
+      if (args.size() == 2) {
+        s.kind = op == Op::And ? Kind::And2 : Kind::Or2;
+        return s;
+      }
+      s.kind = op == Op::And ? Kind::AndN : Kind::OrN;
+      s.a = static_cast<uint32_t>(argSlots.size());
+      s.b = static_cast<uint32_t>(args.size());
+      argSlots.insert(argSlots.end(), args.begin(), args.end());
+      return s;
+    case Op::Not: s.kind = Kind::Not; return s;
+    case Op::Xor: s.kind = Kind::Xor; return s;
+    case Op::Mux: s.kind = Kind::Mux; return s;
+    case Op::BitNot:
+    case Op::Const: break;
+  }
+  s.kind = Kind::Apply;
+  s.a = static_cast<uint32_t>(slow.size());
+  slow.push_back(Slow{op, static_cast<uint32_t>(argSlots.size()), static_cast<uint32_t>(args.size()), k, type,
+                      argTypes});
+  argSlots.insert(argSlots.end(), args.begin(), args.end());
+  return s;
+}
+
+// The expressions are ExprDag::apply's, case by case (bools are 0/1 both ways);
+// the unit test EvalFast checks every case against it.
+void Evaluator::exec(const Step* s, const Step* e, i128* V, const i128* inputs, const uint32_t* argSlots,
+                     const Slow* slow, std::vector<i128>& scratch) {
+  for (; s != e; ++s) {
+    i128& v = V[s->dst];
+    switch (s->kind) {
+      case Kind::Input: v = inputs[s->a]; break;
+      case Kind::Add: v = V[s->a] + V[s->b]; break;
+      case Kind::Sub: v = V[s->a] - V[s->b]; break;
+      case Kind::Neg: v = -V[s->a]; break;
+      case Kind::Mul: v = V[s->a] * V[s->b]; break;
+      case Kind::Abs: {
+        const i128 x = V[s->a];
+        v = x < 0 ? -x : x;
+        break;
+      }
+      case Kind::Min: v = std::min(V[s->a], V[s->b]); break;
+      case Kind::Max: v = std::max(V[s->a], V[s->b]); break;
+      case Kind::Shl: v = V[s->a] * pow2(static_cast<int>(s->b)); break;
+      case Kind::Shr: v = V[s->a] >> static_cast<int>(s->b); break;
+      case Kind::BitAnd: v = V[s->a] & V[s->b]; break;
+      case Kind::BitOr: v = V[s->a] | V[s->b]; break;
+      case Kind::BitXor: v = V[s->a] ^ V[s->b]; break;
+      case Kind::Eq: v = V[s->a] == V[s->b]; break;
+      case Kind::Ne: v = V[s->a] != V[s->b]; break;
+      case Kind::Lt: v = V[s->a] < V[s->b]; break;
+      case Kind::Le: v = V[s->a] <= V[s->b]; break;
+      case Kind::And2: v = (V[s->a] != 0) & (V[s->b] != 0); break;
+      case Kind::Or2: v = (V[s->a] != 0) | (V[s->b] != 0); break;
+      case Kind::AndN: {
+        const uint32_t* a = argSlots + s->a;
+        bool all = true;
+        for (uint32_t j = 0; j < s->b && all; ++j) all = V[a[j]] != 0;
+        v = all;
+        break;
+      }
+      case Kind::OrN: {
+        const uint32_t* a = argSlots + s->a;
+        bool any = false;
+        for (uint32_t j = 0; j < s->b && !any; ++j) any = V[a[j]] != 0;
+        v = any;
+        break;
+      }
+      case Kind::Not: v = !V[s->a]; break;
+      case Kind::Xor: v = (V[s->a] != 0) != (V[s->b] != 0); break;
+      case Kind::Mux: v = V[s->a] ? V[s->b] : V[s->c]; break;
+      case Kind::Apply: {
+        const Slow& w = slow[s->a];
+        // No allocation: scratch has the capacity of the widest such node.
+        scratch.resize(w.count);
+        for (uint32_t j = 0; j < w.count; ++j) scratch[j] = V[argSlots[w.first + j]];
+        v = ExprDag::apply(w.op, scratch, w.k, w.type, w.argTypes);
+        break;
+      }
+    }
+  }
+}
+
+i128 Evaluator::applyStep(Op op, const std::vector<i128>& operands, i128 k, const ValueType& type,
+                          const std::vector<ValueType>& argTypes) {
+  // Slot 0 is the constant 0, as in an Evaluator; operand j in slot 1 + j;
+  // the result in the slot after them.
+  std::vector<i128> V(operands.size() + 2, 0);
+  std::vector<uint32_t> args;
+  for (size_t j = 0; j < operands.size(); ++j) {
+    V[1 + j] = operands[j];
+    args.push_back(static_cast<uint32_t>(1 + j));
+  }
+  const uint32_t dst = static_cast<uint32_t>(operands.size() + 1);
+  std::vector<uint32_t> argSlots;
+  std::vector<Slow> slow;
+  std::vector<i128> scratch;
+  // An Input node's k is its index: here, the index of the operand to read.
+  Step s = compile(op, k, type, argTypes, args, dst, argSlots, slow);
+  exec(&s, &s + 1, V.data(), operands.data(), argSlots.data(), slow.data(), scratch);
+  return V[dst];
+}
+
+Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(1, 0) {
+  const ExprDag& dag = p.dag;
+  std::vector<char> need(dag.size(), 0);
+  for (const Pair& pr : p.pairs) {
+    need[static_cast<size_t>(pr.cond)] = 1;
+    for (NodeId a : pr.action)
+      if (a != kNoNode) need[static_cast<size_t>(a)] = 1;
+  }
+  // Operands have smaller ids, so one backward sweep marks everything needed.
+  for (size_t i = dag.size(); i-- > 0;)
+    if (need[i])
+      for (NodeId a : dag.node(static_cast<NodeId>(i)).args) need[static_cast<size_t>(a)] = 1;
+  // Slots in id order: operands before their users, so all_ is topological.
+  std::vector<uint32_t> stepOf(dag.size(), ~0u);
+  std::vector<uint32_t> args;
+  std::vector<ValueType> argTypes;
+  size_t widest = 0;
+  for (size_t i = 0; i < dag.size(); ++i) {
+    if (!need[i]) continue;
+    const Node& n = dag.node(static_cast<NodeId>(i));
+    const uint32_t slot = static_cast<uint32_t>(vals_.size());
+    slotOf_[i] = slot;
+    vals_.push_back(n.op == Op::Const ? n.value : 0);  // a constant: the same every vector
+    if (n.op == Op::Const) continue;
+    args.clear();
+    argTypes.clear();
+    for (NodeId a : n.args) {
+      args.push_back(slotOf_[static_cast<size_t>(a)]);
+      argTypes.push_back(dag.node(a).type);
+    }
+    stepOf[i] = static_cast<uint32_t>(all_.size());
+    all_.push_back(compile(n.op, n.value, n.type, argTypes, args, slot, argSlots_, slow_));
+    widest = std::max(widest, n.args.size());
+  }
+  operands_.reserve(widest);
+
+  const auto& fields = p.fields();
+  const size_t nf = fields.size();
+  for (size_t f = 0; f < nf; ++f) {
+    const TypeSpec& t = fields[f].type;
+    FieldOut o{t.kind, t.width, t.isSigned, t.kind == VType::Str ? 0 : fields[f].dflt, {}};
+    if (t.kind == VType::Str) {  // stringIndex is a scan of string compares: once per string here, not per vector
+      o.strIndex.resize(dag.stringCount());
+      for (size_t s = 0; s < dag.stringCount(); ++s) o.strIndex[s] = p.stringIndex(f, dag.stringOf(static_cast<i128>(s)));
+    }
+    fieldOut_.push_back(std::move(o));
+  }
+  for (const Pair& pr : p.pairs) {
+    condSlot_.push_back(slotOf_[static_cast<size_t>(pr.cond)]);
+    for (size_t f = 0; f < nf; ++f)
+      actSlot_.push_back(pr.action[f] == kNoNode ? ~0u : slotOf_[static_cast<size_t>(pr.action[f])]);
+  }
+
+  // The pair-by-pair segments (see eval.h). inCond: computed by the conditions
+  // so far; seen: gathered for this pair's action (stamped with k + 1).
+  std::vector<char> inCond(dag.size(), 0);
+  std::vector<uint32_t> seen(dag.size(), 0);
+  std::vector<NodeId> stack, got;
+  const size_t limit = kLazyLimit * all_.size() + 1024;
+  // The steps of the nodes reachable from `roots` that `skip` rejects, appended in id order.
+  auto gather = [&](const std::vector<NodeId>& roots, auto skip, auto mark) {
+    got.clear();
+    for (NodeId r : roots)
+      if (!skip(r)) {
+        mark(r);
+        stack.push_back(r);
+      }
+    while (!stack.empty()) {
+      NodeId x = stack.back();
+      stack.pop_back();
+      got.push_back(x);
+      for (NodeId a : dag.node(x).args)
+        if (!skip(a)) {
+          mark(a);
+          stack.push_back(a);
+        }
+    }
+    std::sort(got.begin(), got.end());
+    for (NodeId x : got)
+      if (stepOf[static_cast<size_t>(x)] != ~0u) lazySteps_.push_back(all_[stepOf[static_cast<size_t>(x)]]);
+  };
+  std::vector<NodeId> roots;
+  for (size_t k = 0; k < p.pairs.size() && lazy_; ++k) {
+    const Pair& pr = p.pairs[k];
+    roots.assign(1, pr.cond);
+    gather(
+        roots, [&](NodeId x) { return inCond[static_cast<size_t>(x)] != 0; },
+        [&](NodeId x) { inCond[static_cast<size_t>(x)] = 1; });
+    condEnd_.push_back(static_cast<uint32_t>(lazySteps_.size()));
+    roots.clear();
+    for (NodeId a : pr.action)
+      if (a != kNoNode) roots.push_back(a);
+    const uint32_t stamp = static_cast<uint32_t>(k + 1);
+    actBegin_.push_back(static_cast<uint32_t>(lazySteps_.size()));
+    gather(
+        roots,
+        [&](NodeId x) { return inCond[static_cast<size_t>(x)] != 0 || seen[static_cast<size_t>(x)] == stamp; },
+        [&](NodeId x) { seen[static_cast<size_t>(x)] = stamp; });
+    actEnd_.push_back(static_cast<uint32_t>(lazySteps_.size()));
+    if (lazySteps_.size() > limit) lazy_ = false;
+  }
+  if (!lazy_) {
+    lazySteps_ = {};
+    condEnd_ = actBegin_ = actEnd_ = {};
+  }
+}
+
+void Evaluator::store(int chosen, EvalResult& r) const {
+  const size_t nf = fieldOut_.size();
+  r.fields.resize(nf);
+  r.pair = chosen;
+  r.error = chosen < 0;
+  const uint32_t* act = chosen < 0 ? nullptr : actSlot_.data() + static_cast<size_t>(chosen) * nf;
+  for (size_t f = 0; f < nf; ++f) {
+    const FieldOut& o = fieldOut_[f];
+    if (!act || act[f] == ~0u) {
+      r.fields[f] = o.dflt;
+      continue;
+    }
+    i128 v = vals_[act[f]];
+    if (o.kind == VType::Int)
+      v = wrapTo(v, o.width, o.isSigned);
+    else if (o.kind == VType::Str)
+      v = v >= 0 && static_cast<size_t>(v) < o.strIndex.size() ? o.strIndex[static_cast<size_t>(v)]
+                                                                : p_.stringIndex(f, p_.dag.stringOf(v));
+    r.fields[f] = v;
+  }
+}
+
+void Evaluator::run(const std::vector<i128>& inputs, EvalResult& r) {
+  if (!lazy_) {
+    execAll(inputs, all_);
+    int chosen = -1;
+    for (size_t k = 0; k < condSlot_.size() && chosen < 0; ++k)
+      if (vals_[condSlot_[k]]) chosen = static_cast<int>(k);
+    store(chosen, r);
+    return;
+  }
+  i128* V = vals_.data();
+  const Step* steps = lazySteps_.data();
+  uint32_t begin = 0;
+  for (size_t k = 0; k < condSlot_.size(); ++k) {
+    exec(steps + begin, steps + condEnd_[k], V, inputs.data(), argSlots_.data(), slow_.data(), operands_);
+    if (V[condSlot_[k]]) {
+      exec(steps + actBegin_[k], steps + actEnd_[k], V, inputs.data(), argSlots_.data(), slow_.data(), operands_);
+      store(static_cast<int>(k), r);
+      return;
+    }
+    begin = actEnd_[k];
+  }
+  store(-1, r);
+}
+
+EvalResult Evaluator::run(const std::vector<i128>& inputs) {
+  EvalResult r;
+  run(inputs, r);
+  return r;
+}
+
+EvalResult Evaluator::runAll(const std::vector<i128>& inputs) {
+  execAll(inputs, all_);
+  int chosen = -1;
+  for (size_t k = 0; k < condSlot_.size() && chosen < 0; ++k)
+    if (vals_[condSlot_[k]]) chosen = static_cast<int>(k);
+  EvalResult r;
+  store(chosen, r);
+  return r;
+}
+
+std::string Evaluator::format(size_t field, i128 v) const {
+  const FieldDecl& f = p_.fields()[field];
+  switch (f.type.kind) {
+    case VType::Bool: return v ? "true" : "false";
+    case VType::Int: return toString(v);
+    case VType::Str: {
+      std::string s = "\"";
+      for (char c : p_.stringTables[field][static_cast<size_t>(v)]) {
+        if (c == '"' || c == '\\') s += '\\';
+        s += c;
+      }
+      return s + "\"";
+    }
+  }
+  return "?";
+}
+
+std::string parseInputValue(const InputDecl& in, const std::string& text, i128* out) {
+  if (in.type.kind == VType::Bool) {
+    if (text == "true" || text == "1") *out = 1;
+    else if (text == "false" || text == "0") *out = 0;
+    else return fmt::format("input '{}' is a bool: give true or false, not '{}'", in.name, text);
+    return "";
+  }
+  std::optional<i128> v;
+  if (text.size() > 2 && text[0] == '#' && (text[1] == 'x' || text[1] == 'b')) {
+    int base = text[1] == 'x' ? 16 : 2;
+    i128 acc = 0;
+    bool ok = true;
+    for (size_t i = 2; i < text.size() && ok; ++i) {
+      char c = static_cast<char>(std::tolower(static_cast<unsigned char>(text[i])));
+      int d = (c >= '0' && c <= '9') ? c - '0' : (c >= 'a' && c <= 'f') ? c - 'a' + 10 : 99;
+      ok = d < base && acc < pow2(100);
+      acc = acc * base + d;
+    }
+    if (ok) v = acc;
+  } else {
+    v = parseDecimal(text);
+  }
+  if (!v) return fmt::format("input '{}': '{}' is not an integer", in.name, text);
+  ValueType t = in.type.valueType();
+  if (*v < t.lo || *v > t.hi)
+    return fmt::format("input '{}' of type {}: {} is out of range [{}, {}]", in.name, in.type.str(), text,
+                       toString(t.lo), toString(t.hi));
+  *out = *v;
+  return "";
+}
+
+}  // namespace gapps

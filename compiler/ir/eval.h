@@ -1,0 +1,137 @@
+// The reference evaluator: the reduced program run on one input vector.
+//
+// This is the meaning every circuit is checked against (co-simulation links it):
+// the output is the action of the first pair whose condition is true, ⊥ fields
+// and the no-pair case taking the field defaults, values stored modulo 2^width
+// into their field's type; `error` is true when no condition is true.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "ir/program.h"
+
+namespace gapps {
+
+struct EvalResult {
+  std::vector<i128> fields;  // int: the stored value; bool: 0/1; string: index in the field's table
+  int pair = -1;             // chosen pair, -1 if none
+  bool error = false;
+};
+
+class Evaluator {
+public:
+  explicit Evaluator(const Program& p);
+  // inputs[i]: the value of input i (bools 0/1), within its declared type.
+  // Computes only what the result needs: the conditions of pairs 0..k, k the
+  // first true one, and pair k's action (see Step).
+  EvalResult run(const std::vector<i128>& inputs);
+  // The same into r, reusing r's storage: no allocation once r.fields has the
+  // field count (the co-simulation loop calls this once per vector).
+  void run(const std::vector<i128>& inputs, EvalResult& r);
+  // The same result, with every node the pairs need computed: after it,
+  // value() holds for each of them (diagnostics: the action of every pair).
+  EvalResult runAll(const std::vector<i128>& inputs);
+  // The value of a node after the last run (for diagnostics and `check`): any
+  // node the pairs need after runAll(); after run(), the nodes it computed
+  // (the others keep older values). 0 for a node no pair needs.
+  i128 value(NodeId n) const { return vals_[slotOf_[static_cast<size_t>(n)]]; }
+  // A field value as text: decimal, true/false, or a quoted string.
+  std::string format(size_t field, i128 v) const;
+
+  // The evaluator's value of one node, by the same compiled step and the same
+  // code as run(): for the test that checks it against ExprDag::apply.
+  static i128 applyStep(Op op, const std::vector<i128>& operands, i128 k, const ValueType& type,
+                        const std::vector<ValueType>& argTypes);
+
+private:
+  // One node the pairs need, other than a constant (constants are stored once,
+  // by the constructor), compiled to what run() needs: the operation, the
+  // value slot it writes and its operands' slots. Slots number the needed
+  // nodes densely (0 is a constant 0), so the values a vector touches are
+  // contiguous, not spread over the whole DAG. The common operations are
+  // computed inline in one switch (exec) with exactly ExprDag::apply's
+  // expressions; the rest (Kind::Apply: BitNot, whose value depends on its
+  // k, and shifts of an amount outside [0, 127]) call
+  // ExprDag::apply. Against one apply call per node (and a Step of 128 bytes
+  // over values indexed by node id), computing every needed node this way ran
+  // the evaluator alone about 3x faster (`gapps cosim --only evaluator`,
+  // diff_drive and 1000 generated pairs, same checksums); with the pair-by-pair
+  // order below, 7x (diff_drive) and 90x (1000 pairs), bench/results/cosim.md.
+  // Memory: 20 bytes a step, 4 bytes per DAG node (slotOf_), 16 per slot.
+  enum class Kind : uint8_t {
+    Input, Add, Sub, Neg, Mul, Abs, Min, Max, Shl, Shr, BitAnd, BitOr, BitXor,
+    Eq, Ne, Lt, Le, And2, Or2, AndN, OrN, Not, Xor, Mux, Apply,
+  };
+  struct Step {
+    Kind kind;
+    uint32_t dst;
+    // Operand slots; Input: a is the input's index; Shl/Shr: b is the shift;
+    // AndN/OrN: a, b are the first operand in argSlots_ and the count;
+    // Apply: a indexes slow_.
+    uint32_t a, b, c;
+  };
+  // What ExprDag::apply needs of a node computed through it.
+  struct Slow {
+    Op op;
+    uint32_t first, count;  // operand slots: argSlots_[first .. first + count)
+    i128 k;
+    ValueType type;
+    std::vector<ValueType> argTypes;
+  };
+  // What a field's value becomes when an action stores it.
+  struct FieldOut {
+    VType kind;
+    int width;
+    bool isSigned;
+    i128 dflt;                  // Str: 0, the default's index
+    std::vector<int> strIndex;  // Str: the index in the field's table of each DAG string id (-1: none)
+  };
+
+  // Compiles a node with operand slots `args` into a Step writing `dst`.
+  static Step compile(Op op, i128 k, const ValueType& type, const std::vector<ValueType>& argTypes,
+                      const std::vector<uint32_t>& args, uint32_t dst, std::vector<uint32_t>& argSlots,
+                      std::vector<Slow>& slow);
+  // Runs steps [s, e) over the slot values V.
+  static void exec(const Step* s, const Step* e, i128* V, const i128* inputs, const uint32_t* argSlots,
+                   const Slow* slow, std::vector<i128>& scratch);
+  void execAll(const std::vector<i128>& inputs, const std::vector<Step>& steps) {
+    exec(steps.data(), steps.data() + steps.size(), vals_.data(), inputs.data(), argSlots_.data(), slow_.data(),
+         operands_);
+  }
+  // The result once the conditions of pairs 0..k are computed (and the
+  // action of pair `chosen`, if not -1).
+  void store(int chosen, EvalResult& r) const;
+
+  const Program& p_;
+  std::vector<uint32_t> slotOf_;  // per DAG node: its slot (0 for a node no pair needs)
+  std::vector<i128> vals_;        // per slot: the value
+  std::vector<Step> all_;         // every needed node, in topological order
+  // Pair by pair: run() computes the steps of condition 0, tests it, then
+  // those of condition 1 not already computed, ... and at the first true one,
+  // k, the steps of pair k's action not in conditions 0..k. Nodes not needed
+  // for the result are skipped: with 1000 generated pairs, 30x faster than
+  // computing every needed node (the first true pair comes early on the
+  // cosim vectors; most actions are never computed). The condition steps are
+  // those of all_ once over; the action steps of different pairs may repeat
+  // shared nodes, so when they would exceed kLazyLimit x all_ (a program whose
+  // pairs share one large action), run() computes all_ instead (lazy_ false).
+  static constexpr size_t kLazyLimit = 4;
+  bool lazy_ = true;
+  std::vector<Step> lazySteps_;
+  std::vector<uint32_t> condEnd_;  // pair k's condition steps: lazySteps_[condEnd_[k-1] .. condEnd_[k])
+  std::vector<uint32_t> actBegin_, actEnd_;  // pair k's action steps
+  std::vector<uint32_t> condSlot_;           // pair k's condition value
+  std::vector<uint32_t> actSlot_;            // pair k, field f: [k * fields + f], the action's slot, ~0u for ⊥
+  std::vector<FieldOut> fieldOut_;
+  std::vector<uint32_t> argSlots_;
+  std::vector<Slow> slow_;
+  std::vector<i128> operands_;  // scratch for ExprDag::apply
+};
+
+// Parses an input value given on the command line or in a CSV cell: a decimal
+// or #x/#b integer for int inputs, true/false (or 1/0) for bools. Returns an
+// error message, empty on success; checks the declared range.
+std::string parseInputValue(const InputDecl& in, const std::string& text, i128* out);
+
+}  // namespace gapps

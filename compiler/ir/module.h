@@ -1,0 +1,107 @@
+// The checked program: declarations, rules and the top goal of a .gapps file.
+//
+// The front end (frontend.cpp) builds a Module from the s-expressions of a file
+// and the files it includes. Goals, patterns and Rex expressions stay Terms
+// (term.h): compile-time variables of a rule are template-local (0..nvars-1) and
+// are renamed apart at each use by TermArena::instantiate. A rule's Rex
+// parameters are template variables too, bound to the caller's Rex expressions
+// when the rule is applied, so one substitution mechanism serves both.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ir/expr.h"
+#include "support/source.h"
+#include "ir/term.h"
+
+namespace gapps {
+
+struct TypeSpec {
+  VType kind = VType::Int;
+  int width = 16;
+  bool isSigned = true;
+  ValueType valueType() const {
+    if (kind == VType::Bool) return ValueType::boolean();
+    if (kind == VType::Str) return ValueType::string();
+    return ValueType::declared(width, isSigned);
+  }
+  std::string str() const;
+};
+
+struct InputDecl {
+  std::string name;
+  TypeSpec type;
+  Loc loc;
+};
+
+struct FieldDecl {
+  std::string name;
+  TypeSpec type;
+  Loc loc;
+  i128 dflt = 0;             // int and bool fields
+  std::string dfltString;    // string fields
+};
+
+struct ConstDecl {
+  std::string name;
+  const Term* value;  // Int term, or the symbol true/false
+  Loc loc;
+};
+
+// (defrex (NAME ARG...) BODY)
+struct RexDef {
+  std::string name;
+  std::vector<const Term*> args;  // template terms; Rex parameters are template variables
+  std::vector<bool> isParam;      // args[i] is a Rex parameter (bound to the caller's expression)
+  const Term* body;
+  int nvars;
+  Loc loc;
+  std::string headText;
+};
+
+// A goal head: (ach PAT PARAMS) or (maint PAT PARAMS).
+struct GoalHead {
+  bool maint = false;
+  const Term* pattern;
+  std::vector<int> params;  // template variable of each Rex parameter
+};
+
+struct GoalRule {
+  std::vector<GoalHead> heads;  // one, or two for a conjunctive head
+  const Term* body;
+  int nvars;
+  Loc loc;
+  std::string headText;
+};
+
+// (defmergeability FIELD (v1 v2) BODY) and (defmerge FIELD (v1 v2) BODY):
+// the body is a template with v1 = variable 0, v2 = variable 1.
+struct MergeDef {
+  const Term* body = nullptr;
+  int nvars = 2;
+  Loc loc;
+};
+
+struct Module {
+  std::string name;
+  Loc nameLoc;
+  std::string mainFile;
+  std::vector<InputDecl> inputs;
+  std::vector<FieldDecl> fields;
+  std::map<std::string, ConstDecl> consts;
+  std::map<std::string, std::vector<RexDef>> rexdefs;  // by name, in source order
+  std::vector<GoalRule> rules;                         // single heads, source order
+  std::vector<GoalRule> conjRules;                     // conjunctive heads, source order
+  std::vector<MergeDef> mergeability;                  // per field (body null: default)
+  std::vector<MergeDef> merge;
+  const Term* topGoal = nullptr;
+  int topVars = 0;
+  Loc topLoc;
+
+  int fieldIndex(const std::string& n) const;
+  int inputIndex(const std::string& n) const;
+};
+
+}  // namespace gapps

@@ -1,0 +1,310 @@
+// Rex lowering: see lower_rex.h.
+//
+//   (f a1 .. an)   a defrex call: heads of f tried in source order; the first whose
+//                  arguments unify with a1..an gives its body, instantiated with the
+//                  bindings (Rex parameters bound to the argument expressions), and
+//                  lowered in turn; expansion depth is limited to kMaxRexDepth
+//   (+ a b c)      -> (+ (+ a b) c), and likewise for * min max bit ops
+//   (> a b)        -> (< b a);  (>= a b) -> (<= b a);  (!= a b) -> (/= a b)
+// Cost: O(size of the term) per distinct term, thanks to the caches.
+#include "reduce/lower_rex.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace gapps {
+
+RexLowering::RexLowering(const Module& mod, ExprDag& dag, TermArena& terms, DiagEngine& diags)
+    : mod_(mod), dag_(dag), terms_(terms), diags_(diags) {
+  for (const InputDecl& in : mod_.inputs) inputNodes_.push_back(dag_.addInput(in.type.valueType()));
+  static const std::pair<const char*, RexOp> kOps[] = {
+      {"+", RexOp::Add},       {"-", RexOp::Sub},        {"*", RexOp::Mul},       {"abs", RexOp::Abs},
+      {"min", RexOp::Min},     {"max", RexOp::Max},      {"bitand", RexOp::BitAnd}, {"bitor", RexOp::BitOr},
+      {"bitxor", RexOp::BitXor}, {"bitnot", RexOp::BitNot}, {"shl", RexOp::Shl},   {"shr", RexOp::Shr},
+      {"=", RexOp::Eq},        {"/=", RexOp::Ne},        {"!=", RexOp::Ne},       {"<", RexOp::Lt},
+      {"<=", RexOp::Le},       {">", RexOp::Gt},         {">=", RexOp::Ge},       {"and", RexOp::And},
+      {"or", RexOp::Or},       {"not", RexOp::Not},      {"xor", RexOp::Xor},     {"if", RexOp::If},
+  };
+  for (const auto& [name, op] : kOps) ops_.emplace(terms_.intern(name), op);
+  trueName_ = terms_.intern("true");
+  falseName_ = terms_.intern("false");
+}
+
+std::string RexLowering::typeName(NodeId n) const {
+  const ValueType& t = dag_.node(n).type;
+  switch (t.kind) {
+    case VType::Bool: return "bool";
+    case VType::Str: return "string";
+    case VType::Int: return fmt::format("int in [{}, {}]", toString(t.lo), toString(t.hi));
+  }
+  return "?";
+}
+
+std::vector<std::pair<Loc, std::string>> RexLowering::chainNotes(size_t last) const {
+  std::vector<std::pair<Loc, std::string>> notes;
+  for (size_t i = calls_.size() - std::min(last, calls_.size()); i < calls_.size(); ++i)
+    notes.push_back({calls_[i].call->loc, fmt::format("in the expansion of '{}' by the function '{}' defined here",
+                                                      toString(calls_[i].call), calls_[i].def->headText)});
+  return notes;
+}
+
+bool RexLowering::expectKind(const Term* at, NodeId n, VType kind, const char* what, const std::string* op) {
+  if (n == kNoNode) return false;
+  if (dag_.node(n).type.kind == kind) return true;
+  const char* want = kind == VType::Bool ? "bool" : kind == VType::Int ? "an integer" : "a string";
+  // `what` names the operator by a {} only now: formatting it for every operand
+  // that type-checks was a tenth of the lowering's time.
+  std::string w = op ? fmt::format(fmt::runtime(what), *op) : std::string(what);
+  diags_.error(at->loc, fmt::format("{} must be {}, but '{}' is {}", w, want, toString(at), typeName(n)),
+               chainNotes());
+  return false;
+}
+
+NodeId RexLowering::make(const Term* at, Op op, std::vector<NodeId> args, int k) {
+  for (NodeId a : args)
+    if (a == kNoNode) return kNoNode;
+  std::string err;
+  NodeId n = dag_.make(op, std::move(args), &err, k);
+  if (n == kNoNode) diags_.error(at->loc, fmt::format("in '{}': {}", toString(at), err), chainNotes());
+  return n;
+}
+
+NodeId RexLowering::lower(const Term* t) {
+  auto p = byPtr_.find(t);
+  if (p != byPtr_.end()) return p->second;
+  NodeId n;
+  auto v = byValue_.find(t);
+  if (v != byValue_.end()) {
+    n = v->second;
+  } else {
+    if (nesting_ >= kMaxRexNesting) {
+      if (!nestingReported_)
+        diags_.error(t->loc, fmt::format("a Rex expression nested deeper than {} levels (after defrex expansion)",
+                                         kMaxRexNesting),
+                     chainNotes(3));
+      nestingReported_ = true;
+      return kNoNode;
+    }
+    ++nesting_;
+    n = lowerUncached(t);
+    --nesting_;
+    // Errors inside a defrex body depend on the call chain only for the notes; the
+    // value is the same, so the result is cached either way.
+    byValue_.emplace(t, n);
+  }
+  byPtr_.emplace(t, n);
+  return n;
+}
+
+NodeId RexLowering::lowerBool(const Term* t) {
+  if (t->kind == TermKind::Int && (t->ival == 0 || t->ival == 1)) return dag_.constBool(t->ival == 1);
+  NodeId n = lower(t);
+  if (!expectKind(t, n, VType::Bool, "a condition")) return kNoNode;
+  return n;
+}
+
+NodeId RexLowering::lowerUncached(const Term* t) {
+  switch (t->kind) {
+    case TermKind::Int: return dag_.constInt(t->ival);
+    case TermKind::Str: {
+      auto it = stringLocs_.find(*t->name);
+      if (it == stringLocs_.end() || t->loc < it->second) stringLocs_[*t->name] = t->loc;
+      return dag_.constStr(*t->name);
+    }
+    case TermKind::Var:
+      diags_.error(t->loc, fmt::format("compile-time variable '{}' is still unbound where its value is needed",
+                                       t->name ? *t->name : "?"),
+                   chainNotes());
+      return kNoNode;
+    case TermKind::Sym: {
+      const std::string& n = *t->name;
+      if (t->name == trueName_) return dag_.constBool(true);
+      if (t->name == falseName_) return dag_.constBool(false);
+      int i = mod_.inputIndex(n);
+      if (i >= 0) return inputNodes_[static_cast<size_t>(i)];
+      diags_.error(t->loc, fmt::format("'{}' is not a Rex value here: not an input, constant or bound parameter", n),
+                   chainNotes());
+      return kNoNode;
+    }
+    case TermKind::List: break;
+  }
+  const std::string& op = t->head();
+  // By the address of the interned head symbol: a chain of string compares per
+  // term was a measurable part of lowering. O(1).
+  RexOp code = RexOp::Call;
+  if (!t->kids.empty() && t->kids[0]->kind == TermKind::Sym)
+    if (auto it = ops_.find(t->kids[0]->name); it != ops_.end()) code = it->second;
+  const TermList& k = t->kids;
+  size_t argc = k.size() - 1;
+  auto ints = [&](size_t from) {
+    std::vector<NodeId> v;
+    v.reserve(k.size() - from);
+    for (size_t i = from; i < k.size(); ++i) {
+      NodeId n = lower(k[i]);
+      v.push_back(expectKind(k[i], n, VType::Int, "an operand of '{}'", &op) ? n : kNoNode);
+    }
+    return v;
+  };
+  auto bools = [&](size_t from) {
+    std::vector<NodeId> v;
+    v.reserve(k.size() - from);
+    for (size_t i = from; i < k.size(); ++i) {
+      NodeId n = lowerBool(k[i]);
+      v.push_back(n);
+    }
+    return v;
+  };
+  auto fold = [&](Op o, std::vector<NodeId> v) {
+    NodeId acc = v[0];
+    for (size_t i = 1; i < v.size(); ++i) acc = make(t, o, {acc, v[i]});
+    return acc;
+  };
+  auto coerce = [&](NodeId& x, const Term* xt, NodeId other) {  // a bool against the literal 0 or 1
+    if (dag_.node(other).type.kind == VType::Bool && xt->kind == TermKind::Int && (xt->ival == 0 || xt->ival == 1))
+      x = dag_.constBool(xt->ival == 1);
+  };
+  switch (code) {
+    case RexOp::Add: {
+      auto v = ints(1);
+      return v.size() == 1 ? v[0] : fold(Op::Add, v);
+    }
+    case RexOp::Sub: {
+      auto v = ints(1);
+      return argc == 1 ? make(t, Op::Neg, v) : make(t, Op::Sub, v);
+    }
+    case RexOp::Mul: return fold(Op::Mul, ints(1));
+    case RexOp::Abs: return make(t, Op::Abs, ints(1));
+    case RexOp::Min: return fold(Op::Min, ints(1));
+    case RexOp::Max: return fold(Op::Max, ints(1));
+    case RexOp::BitAnd: return fold(Op::BitAnd, ints(1));
+    case RexOp::BitOr: return fold(Op::BitOr, ints(1));
+    case RexOp::BitXor: return fold(Op::BitXor, ints(1));
+    case RexOp::BitNot: {
+      // LANGUAGE.md: the exact -a-1, except of an input declared (uint N), named
+      // directly or through a Rex parameter (substituted by now, so the operand
+      // term is the input's symbol), where it is 2^N-1-a: the operand's syntax
+      // decides, not its node, so (bitnot (+ x 0)) stays -x-1.
+      auto v = ints(1);
+      int width = 0;
+      if (k[1]->kind == TermKind::Sym)
+        if (int i = mod_.inputIndex(*k[1]->name); i >= 0) {
+          const TypeSpec& ts = mod_.inputs[static_cast<size_t>(i)].type;
+          if (ts.kind == VType::Int && !ts.isSigned) width = ts.width;
+        }
+      return make(t, Op::BitNot, v, width);
+    }
+    case RexOp::Shl:
+    case RexOp::Shr: {
+      NodeId a = lower(k[1]);
+      if (!expectKind(k[1], a, VType::Int, "the operand of '{}'", &op)) return kNoNode;
+      if (k[2]->kind != TermKind::Int || k[2]->ival < 0 || k[2]->ival > 64) {
+        diags_.error(k[2]->loc, fmt::format("the shift of '{}' must be a constant from 0 to 64, found '{}'", op,
+                                            toString(k[2])),
+                     chainNotes());
+        return kNoNode;
+      }
+      return make(t, code == RexOp::Shl ? Op::Shl : Op::Shr, {a}, static_cast<int>(k[2]->ival));
+    }
+    case RexOp::Eq:
+    case RexOp::Ne:
+    case RexOp::Lt:
+    case RexOp::Le:
+    case RexOp::Gt:
+    case RexOp::Ge: {
+      const bool ordered = code != RexOp::Eq && code != RexOp::Ne;
+      NodeId a = lower(k[1]), b = lower(k[2]);
+      if (a == kNoNode || b == kNoNode) return kNoNode;
+      coerce(a, k[1], b);
+      coerce(b, k[2], a);
+      VType ka = dag_.node(a).type.kind, kb = dag_.node(b).type.kind;
+      if (ka != kb) {
+        diags_.error(t->loc, fmt::format("'{}' compares {} with {}", op, typeName(a), typeName(b)), chainNotes());
+        return kNoNode;
+      }
+      if (ordered && ka != VType::Int) {
+        diags_.error(t->loc, fmt::format("'{}' orders integers only; its operands here are {}", op, typeName(a)),
+                     chainNotes());
+        return kNoNode;
+      }
+      switch (code) {
+        case RexOp::Eq: return make(t, Op::Eq, {a, b});
+        case RexOp::Ne: return make(t, Op::Ne, {a, b});
+        case RexOp::Lt: return make(t, Op::Lt, {a, b});
+        case RexOp::Le: return make(t, Op::Le, {a, b});
+        case RexOp::Gt: return make(t, Op::Lt, {b, a});
+        default: return make(t, Op::Le, {b, a});
+      }
+    }
+    case RexOp::And:
+    case RexOp::Or: {
+      auto v = bools(1);
+      for (NodeId n : v)
+        if (n == kNoNode) return kNoNode;
+      return code == RexOp::And ? dag_.mkAnd(std::move(v)) : dag_.mkOr(std::move(v));
+    }
+    case RexOp::Not: return make(t, Op::Not, bools(1));
+    case RexOp::Xor: return make(t, Op::Xor, bools(1));
+    case RexOp::If: {
+      NodeId c = lowerBool(k[1]);
+      NodeId a = lower(k[2]), b = lower(k[3]);
+      if (c == kNoNode || a == kNoNode || b == kNoNode) return kNoNode;
+      coerce(a, k[2], b);
+      coerce(b, k[3], a);
+      if (dag_.node(a).type.kind != dag_.node(b).type.kind) {
+        diags_.error(t->loc, fmt::format("the branches of 'if' differ in type: {} and {}", typeName(a), typeName(b)),
+                     chainNotes());
+        return kNoNode;
+      }
+      return make(t, Op::Mux, {c, a, b});
+    }
+    case RexOp::Call: break;
+  }
+  return call(t);
+}
+
+NodeId RexLowering::call(const Term* t) {
+  const std::string& name = t->head();
+  auto it = mod_.rexdefs.find(name);
+  if (it == mod_.rexdefs.end()) {
+    diags_.error(t->loc, fmt::format("unknown function '{}'", name), chainNotes());
+    return kNoNode;
+  }
+  if (static_cast<int>(calls_.size()) >= kMaxRexDepth) {
+    diags_.error(t->loc, fmt::format("defrex expansion deeper than {} calls (a function that calls itself without end?)",
+                                     kMaxRexDepth),
+                 chainNotes(3));
+    return kNoNode;
+  }
+  const size_t argc = t->kids.size() - 1;
+  for (const RexDef& d : it->second) {
+    if (d.args.size() != argc) continue;
+    int base = terms_.freshVars(d.nvars);
+    Env env = nullptr;
+    bool ok = true;
+    for (size_t i = 0; i < argc && ok; ++i) {
+      auto e = terms_.unify(terms_.instantiate(d.args[i], base), t->kids[i + 1], env);
+      ok = e.has_value();
+      if (ok) env = *e;
+    }
+    if (!ok) continue;
+    const Term* body = terms_.resolve(terms_.instantiate(d.body, base), env);
+    if (terms_.overflowed()) {  // see term.h: the expansion is not lowered
+      if (terms_.takeOverflowReport())
+        diags_.error(t->loc, fmt::format("the expansion of '{}' grows past {} levels of nesting or {} nodes", name,
+                                         kMaxTermDepth, kMaxTermSize),
+                     chainNotes());
+      return kNoNode;
+    }
+    calls_.push_back({t, &d});
+    NodeId n = lower(body);
+    calls_.pop_back();
+    return n;
+  }
+  std::vector<std::pair<Loc, std::string>> notes = chainNotes();
+  for (const RexDef& d : it->second) notes.push_back({d.loc, fmt::format("candidate: {}", d.headText)});
+  diags_.error(t->loc, fmt::format("no definition of '{}' matches the call '{}'", name, toString(t)), notes);
+  return kNoNode;
+}
+
+}  // namespace gapps

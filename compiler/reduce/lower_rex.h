@@ -1,0 +1,73 @@
+// Rex lowering: ground Rex terms to nodes of the expression DAG.
+//
+// Resolves defrex calls at compile time (the first head, in source order, that
+// unifies with the call), type-checks every operator (bool and int do not mix,
+// but for the literals 0 and 1 where a bool is expected; strings compare only
+// with = and /=), and builds the exact-width nodes (expr.h). Results are cached
+// per term, by pointer and then by value, so a subexpression is lowered once.
+#pragma once
+
+#include <unordered_map>
+
+#include <absl/container/flat_hash_map.h>
+
+#include "ir/expr.h"
+#include "ir/module.h"
+
+namespace gapps {
+
+class RexLowering {
+public:
+  RexLowering(const Module& mod, ExprDag& dag, TermArena& terms, DiagEngine& diags);
+
+  // Lowers a ground term; kNoNode after an error (already reported).
+  NodeId lower(const Term* t);
+  // Lowers where a bool is expected: the literals 0 and 1 are accepted as false/true.
+  NodeId lowerBool(const Term* t);
+  // The earliest source location of each string literal (for the field string tables).
+  const std::unordered_map<std::string, Loc>& stringLocs() const { return stringLocs_; }
+  // The Input node of input i.
+  NodeId inputNode(size_t i) const { return inputNodes_[i]; }
+
+private:
+  NodeId lowerUncached(const Term* t);
+  NodeId call(const Term* t);
+  NodeId make(const Term* at, Op op, std::vector<NodeId> args, int k = 0);
+  std::string typeName(NodeId n) const;
+  bool expectKind(const Term* at, NodeId n, VType kind, const char* what, const std::string* op = nullptr);
+
+  // The built-in operators, by their interned names (the head symbol's address).
+  enum class RexOp { Add, Sub, Mul, Abs, Min, Max, BitAnd, BitOr, BitXor, BitNot, Shl, Shr,
+                     Eq, Ne, Lt, Le, Gt, Ge, And, Or, Not, Xor, If, Call };
+
+  const Module& mod_;
+  ExprDag& dag_;
+  TermArena& terms_;
+  DiagEngine& diags_;
+  std::vector<NodeId> inputNodes_;
+  absl::flat_hash_map<const Term*, NodeId> byPtr_;
+  absl::flat_hash_map<const Term*, NodeId, TermHash, TermEq> byValue_;
+  std::unordered_map<std::string, Loc> stringLocs_;
+  // The defrex expansions in progress, outermost first. Their notes are made
+  // only for a message: formatting every call's text as it was expanded was a
+  // tenth of a reduction with many defrex calls.
+  struct Call {
+    const Term* call;
+    const RexDef* def;
+  };
+  std::vector<Call> calls_;
+  std::vector<std::pair<Loc, std::string>> chainNotes(size_t last = SIZE_MAX) const;
+  absl::flat_hash_map<const std::string*, RexOp> ops_;
+  const std::string* trueName_ = nullptr;
+  const std::string* falseName_ = nullptr;
+  int nesting_ = 0;  // lower() calls in progress
+  bool nestingReported_ = false;
+};
+
+constexpr int kMaxRexDepth = 256;
+// Rex operators nested in one expression after defrex expansion (each call
+// adds its body's depth): past this, an error instead of a C++ stack overflow.
+// It also bounds the depth of the DAG every later phase walks.
+constexpr int kMaxRexNesting = 10000;
+
+}  // namespace gapps
