@@ -31,6 +31,8 @@ if(GAPPS_FUZZ)
 endif()
 # Every library is linked into the co-simulation harness, a shared library.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+# The programs (gapps, gapps-gen, the tests, the benchmark) at the top of the build tree.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

@@ -42,13 +42,14 @@ gapps_library(gapps_analysis
   PUBLIC gapps_ir ${Z3_LIB})
 target_include_directories(gapps_analysis PUBLIC ${Z3_INCLUDE_DIR})
 gapps_library(gapps_verilog
-  SOURCES verilog/verilog_names.cpp verilog/verilog.cpp
+  SOURCES verilog/verilog_names.cpp verilog/text.cpp verilog/lowering.cpp verilog/selector.cpp
+    verilog/module_writer.cpp verilog/manifest.cpp verilog/verilog.cpp
   PUBLIC gapps_ir
   PRIVATE nlohmann_json::nlohmann_json)
 gapps_library(gapps_eda
   SOURCES eda/eda.cpp eda/board.cpp eda/synth.cpp eda/equiv.cpp
-  PUBLIC gapps_support
+  PUBLIC gapps_support gapps_verilog
   PRIVATE nlohmann_json::nlohmann_json)
 gapps_library(gapps_pipeline
-  SOURCES pipeline/compile.cpp
-  PUBLIC gapps_frontend gapps_reduce)
+  SOURCES pipeline/compile.cpp pipeline/pipeline.cpp
+  PUBLIC gapps_frontend gapps_reduce gapps_analysis gapps_verilog)

@@ -52,11 +52,10 @@
 #include <mutex>
 #include <thread>
 
-#include "pipeline/compile.h"
+#include "pipeline/pipeline.h"
 #include "ir/eval.h"
 #include "sim/hash.h"
 #include "sim/model.h"
-#include "analysis/optimize.h"
 #include "sim/vectors.h"
 #include "verilog/verilog.h"
 #include "verilog/verilog_names.h"
@@ -486,53 +485,41 @@ private:
 };
 
 // The model must have been built for this program: same ports, same widths,
-// and, for emitted Verilog, the very text emitVerilog gives now.
-// `optimized`: p is the -O program the harness computed, for the message.
-std::string checkModel(const ModelInfo& info, const Program& p, const SourceManager& sm, bool optimized) {
-  std::vector<Diagnostic> errs;
-  VerilogNames names = assignVerilogNames(p, sm, &errs);
-  if (!errs.empty()) return "the program's names cannot be Verilog names (see `gapps emit`)";
-  if (names.module != info.module)
-    return fmt::format("the model is of module '{}', the program's is '{}'", info.module, names.module);
-  auto ports = [](const char* what, int count, const PortInfo* got, const std::vector<std::string>& names,
-                  const std::vector<int>& widths, const std::vector<bool>& sgn) -> std::string {
-    if (static_cast<size_t>(count) != names.size())
-      return fmt::format("the model has {} {}, the program {}", count, what, names.size());
-    for (size_t i = 0; i < names.size(); ++i)
-      if (names[i] != got[i].name || widths[i] != got[i].width || sgn[i] != got[i].isSigned)
+// and, for emitted Verilog, the very text the pipeline lowers the design to now.
+std::string checkModel(const ModelInfo& info, const CompiledProgram& c) {
+  const Program& p = c.design();
+  const bool optimized = c.isOptimized();
+  // The circuit as the pipeline makes it now, with the model's selector: its
+  // names, typed ports and text are what the model must have been built from.
+  EmitResult r = lowerCircuit(c, std::string(info.selector) == "linear" ? SelectorKind::Linear : SelectorKind::Log,
+                              info.toolVersion);
+  if (!r.ok()) return "the program's names cannot be Verilog names (see `gapps emit`)";
+  if (r.moduleName != info.module)
+    return fmt::format("the model is of module '{}', the program's is '{}'", info.module, r.moduleName);
+  std::vector<HdlPort> ins, outs;
+  for (const HdlPort& port : r.ports) {
+    if (port.sourceName.empty()) continue;  // clk, rst, error
+    (port.isInput ? ins : outs).push_back(port);
+  }
+  auto ports = [](const char* what, int count, const PortInfo* got, const std::vector<HdlPort>& want) -> std::string {
+    if (static_cast<size_t>(count) != want.size())
+      return fmt::format("the model has {} {}, the program {}", count, what, want.size());
+    for (size_t i = 0; i < want.size(); ++i)
+      if (want[i].name != got[i].name || want[i].width != got[i].width || want[i].isSigned != got[i].isSigned)
         return fmt::format("{} {} differ: the model's is '{}' ({} bits), the program's '{}' ({} bits)", what, i,
-                           got[i].name, got[i].width, names[i], widths[i]);
+                           got[i].name, got[i].width, want[i].name, want[i].width);
     return "";
   };
-  std::vector<int> w;
-  std::vector<bool> s;
-  for (const InputDecl& in : p.inputs()) {
-    w.push_back(in.type.kind == VType::Bool ? 1 : in.type.width);
-    s.push_back(in.type.kind == VType::Int && in.type.isSigned);
-  }
-  std::string e = ports("inputs", info.inputCount, info.inputs, names.inputs, w, s);
+  std::string e = ports("inputs", info.inputCount, info.inputs, ins);
   if (!e.empty()) return e;
-  w.clear();
-  s.clear();
-  for (size_t f = 0; f < p.fields().size(); ++f) {
-    w.push_back(fieldPortWidth(p, f));
-    s.push_back(p.fields()[f].type.kind == VType::Int && p.fields()[f].type.isSigned);
-  }
-  e = ports("fields", info.fieldCount, info.fields, names.fields, w, s);
+  e = ports("fields", info.fieldCount, info.fields, outs);
   if (!e.empty()) return e;
   if (static_cast<size_t>(info.pairCount) != p.pairs.size())
     return fmt::format("the model has {} pairs, the program {}", info.pairCount, p.pairs.size());
-  if (info.emitted) {
-    EmitOptions eo;
-    eo.selector = std::string(info.selector) == "linear" ? SelectorKind::Linear : SelectorKind::Log;
-    eo.toolVersion = info.toolVersion;
-    eo.optimized = optimized;
-    EmitResult r = emitVerilog(p, sm, eo);
-    if (!r.ok() || hashText(r.verilog) != info.verilogHash)
-      return optimized ? "the model was built from other Verilog than the -O program emits here (a stale model, "
-                         "or a solver query near its time budget answered otherwise than in gapps: run again)"
-                       : "the model was built from other Verilog than the program emits now (a stale model)";
-  }
+  if (info.emitted && hashText(r.verilog) != info.verilogHash)
+    return optimized ? "the model was built from other Verilog than the -O program emits here (a stale model, "
+                       "or a solver query near its time budget answered otherwise than in gapps: run again)"
+                     : "the model was built from other Verilog than the program emits now (a stale model)";
   return "";
 }
 
@@ -560,27 +547,24 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
   app.add_option("--threads", o.threads, "threads computing vectors and expected values (default 1)")
       ->check(CLI::Range(1, 64));
   if (auto rc = parseCommandLine(app, argc, argv)) return *rc;
-  CompileOptions co;
-  co.reduce.maxDepth = o.maxDepth;
-  co.reduce.maxPairs = o.maxPairs;
-  co.strict = o.strict;
-  auto c = compileFile(o.file, co);
-  if (!c->ok()) {
-    std::cerr << c->diags.render();
-    return 1;
-  }
   // With --optimize the model is checked against the -O program and driven
   // against the evaluator of the original: -O must not change what the
   // circuit computes. Cost: the solver queries of -O once more (optimize.h).
-  std::vector<int> circuitPair;
-  Program optimized;
-  if (o.optimize) {
-    OptimizeReport rep;
-    optimized = optimizeProgram(*c->program, CheckOptions{}, &rep);
-    for (size_t k = 0; k < rep.newIndex.size(); ++k)
-      if (rep.newIndex[k] >= 0) circuitPair.push_back(static_cast<int>(k));
+  PipelineOptions po;
+  po.compile.reduce.maxDepth = o.maxDepth;
+  po.compile.reduce.maxPairs = o.maxPairs;
+  po.compile.strict = o.strict;
+  po.optimize = o.optimize;
+  CompiledProgram c = compileProgram(o.file, po);
+  if (!c.ok()) {
+    std::cerr << c.compilation->diags.render();
+    return 1;
   }
-  std::string err = checkModel(info, o.optimize ? optimized : *c->program, c->sources, o.optimize);
+  std::vector<int> circuitPair;
+  if (c.isOptimized())
+    for (size_t k = 0; k < c.optimizeReport.newIndex.size(); ++k)
+      if (c.optimizeReport.newIndex[k] >= 0) circuitPair.push_back(static_cast<int>(k));
+  std::string err = checkModel(info, c);
   if (!err.empty()) {
     std::cerr << fmt::format("gapps cosim: error: {}: {}\n", o.file, err);
     return 1;
@@ -590,7 +574,7 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
     return 2;
   }
   std::unique_ptr<Model> m = make();
-  Harness h(o, info, *c->program, c->sources, std::move(circuitPair));
+  Harness h(o, info, c.reduced(), c.sources(), std::move(circuitPair));
   return h.run(*m);
 }
 

@@ -38,23 +38,21 @@ void registerCheck(CLI::App& app, int& exitCode) {
     // to report here, not a reason to stop.
     CommonOptions co = o->common;
     co.strict = false;
-    auto c = compileOrReport(co);
-    if (!c) {
+    CheckOptions opts;
+    opts.timeoutMs = o->timeoutMs;
+    CompiledProgram c = compileOrReport(co, o->optimize, opts);
+    if (!c.ok()) {
       exitCode = 1;
       return;
     }
-    const Program& p = *c->program;
-    CheckOptions opts;
-    opts.timeoutMs = o->timeoutMs;
+    const Program& p = c.reduced();
     CheckResult r = checkProgram(p, opts);
-    std::cout << formatCheck(p, c->sources, r);
+    std::cout << formatCheck(p, c.sources(), r);
     bool bad = !r.internalErrors.empty();
-    bool found = r.anyFinding() || c->diags.warningCount() > 0;
-    if (o->optimize) {
-      OptimizeReport rep;
-      Program q = optimizeProgram(p, opts, &rep);
-      std::cout << formatOptimizeReport(p, rep);
-      EquivResult eq = checkEquivalent(p, q, opts);
+    bool found = r.anyFinding() || c.compilation->diags.warningCount() > 0;
+    if (c.isOptimized()) {
+      std::cout << formatOptimizeReport(p, c.optimizeReport);
+      EquivResult eq = checkEquivalent(p, c.design(), opts);
       if (eq.equal == Verdict::Holds) {
         std::cout << "-O: the optimised program is equivalent (proved for every input)\n";
       } else if (eq.equal == Verdict::Unknown) {

@@ -91,27 +91,24 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     std::cerr << "gapps cosim: --verilog co-simulates the given file; -O does not apply\n";
     return 2;
   }
-  auto c = compileOrReport(o.common);
-  if (!c) return 1;
-  // The design: the reduced program, or with -O the optimised one. Only the
-  // circuit is optimised: the harness compiles FILE itself and its evaluator
-  // runs the unoptimised program (harness.cpp, --optimize), so the expected
-  // values are the original semantics. Cost of -O here: one solver query per
-  // pair and conjunct (optimize.h), paid again by the harness for its check.
-  Program optimized;
-  if (o.optimize) {
-    OptimizeReport rep;
-    optimized = optimizeProgram(*c->program, CheckOptions{}, &rep);
-    std::string text = formatOptimizeReport(*c->program, rep);
+  // The design: the reduced program, or with -O the optimised one (pipeline.h).
+  // Only the circuit is optimised: the harness compiles FILE itself and its
+  // evaluator runs the unoptimised program (harness.cpp, --optimize), so the
+  // expected values are the original semantics. Cost of -O here: one solver
+  // query per pair and conjunct (optimize.h), paid again by the harness for its check.
+  CompiledProgram c = compileOrReport(o.common, o.optimize);
+  if (!c.ok()) return 1;
+  if (c.isOptimized()) {
+    std::string text = formatOptimizeReport(c.reduced(), c.optimizeReport);
     // The summary line alone (the last): which pairs went is `gapps check -O`'s report.
     size_t last = text.rfind('\n', text.size() - 2);
     std::cout << (last == std::string::npos ? text : text.substr(last + 1));
   }
-  const Program& design = o.optimize ? optimized : *c->program;
+  const Program& design = c.design();
   std::vector<Diagnostic> nameErrors;
-  VerilogNames names = assignVerilogNames(design, c->sources, &nameErrors);
+  VerilogNames names = assignVerilogNames(design, c.sources(), &nameErrors);
   if (!nameErrors.empty()) {
-    DiagEngine diags(c->sources);
+    DiagEngine diags(c.sources());
     for (auto& d : nameErrors) diags.report(std::move(d));
     std::cerr << diags.render();
     return 1;
@@ -132,13 +129,9 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
         return 1;
       }
     } else {
-      EmitOptions eo;
-      eo.selector = sel == "linear" ? SelectorKind::Linear : SelectorKind::Log;
-      eo.toolVersion = kVersion;
-      eo.optimized = o.optimize;
-      EmitResult r = emitVerilog(design, c->sources, eo);
+      EmitResult r = lowerCircuit(c, sel == "linear" ? SelectorKind::Linear : SelectorKind::Log, kVersion);
       if (!r.ok()) {
-        DiagEngine diags(c->sources);
+        DiagEngine diags(c.sources());
         for (auto& d : r.errors) diags.report(std::move(d));
         std::cerr << diags.render();
         return 1;

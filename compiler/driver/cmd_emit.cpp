@@ -5,7 +5,6 @@
 
 #include <iostream>
 
-#include "analysis/optimize.h"
 #include "support/output.h"
 #include "verilog/verilog.h"
 #include "driver/commands.h"
@@ -36,30 +35,20 @@ void registerEmit(CLI::App& app, int& exitCode) {
   sub->add_flag("-O,--optimize", o->optimize,
                 "drop the pairs `gapps check` proves dead and the conjuncts (prio guards) it proves implied");
   sub->callback([o, &exitCode] {
-    auto c = compileOrReport(o->common);
-    if (!c) {
+    CompiledProgram c = compileOrReport(o->common, o->optimize);
+    if (!c.ok()) {
       exitCode = 1;
       return;
     }
-    EmitOptions eo;
-    eo.selector = o->selector == "linear" ? SelectorKind::Linear : SelectorKind::Log;
-    eo.toolVersion = kVersion;
-    eo.optimized = o->optimize;
-    // -O: the optimised program replaces the reduced one (optimize.h; equivalent by proof).
-    if (o->optimize) *c->program = optimizeProgram(*c->program, CheckOptions{});
-    EmitResult r = emitVerilog(*c->program, c->sources, eo);
+    EmitResult r = lowerCircuit(c, o->selector == "linear" ? SelectorKind::Linear : SelectorKind::Log, kVersion);
     if (!r.notes.empty()) {
       // A source name that Verilog spells otherwise (a keyword, `error`): said once, here.
-      DiagEngine notes(c->sources);
+      DiagEngine notes(c.sources());
       for (auto& d : r.notes) notes.report(std::move(d));
       std::cerr << notes.render();
     }
     if (!r.ok()) {
-      DiagEngine diags(c->sources);
-      for (auto& d : r.errors) diags.report(std::move(d));
-      std::cerr << diags.render();
-      std::cerr << "gapps: " << diags.errorCount() << " error" << (diags.errorCount() == 1 ? "" : "s")
-                << ", nothing written\n";
+      std::cerr << renderFailure(c.sources(), std::move(r.errors));
       exitCode = 1;
       return;
     }
@@ -71,7 +60,7 @@ void registerEmit(CLI::App& app, int& exitCode) {
       exitCode = 1;
       return;
     }
-    std::cout << fmt::format("wrote {} and {} ({} pairs, {} selector)\n", v, j, c->program->pairs.size(),
+    std::cout << fmt::format("wrote {} and {} ({} pairs, {} selector)\n", v, j, c.design().pairs.size(),
                              o->selector);
     exitCode = 0;
   });

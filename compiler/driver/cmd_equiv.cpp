@@ -50,7 +50,7 @@ int runEquiv(const EquivCmdOptions& o) {
   // directory exists, so that a failed run leaves no temporary directory.
   equiv::Side a, b;
   std::string module, what;
-  std::unique_ptr<Compilation> c;
+  CompiledProgram c;  // empty when two Verilog files are given
   if (!o.verilog.empty()) {
     for (const auto& f : o.verilog)
       if (!fs::exists(f)) {
@@ -71,7 +71,7 @@ int runEquiv(const EquivCmdOptions& o) {
     what = fmt::format("{} vs {} (module {})", o.verilog[0], o.verilog[1], module);
   } else {
     c = compileOrReport(o.common);
-    if (!c) return 1;
+    if (!c.ok()) return 1;
   }
 
   bool keep = !o.outDir.empty();
@@ -85,10 +85,11 @@ int runEquiv(const EquivCmdOptions& o) {
   work = fs::absolute(work, ec).lexically_normal().string();
   if (!work.empty() && work.back() == '/') work.pop_back();
 
-  if (c) {
+  std::vector<HdlPort> emittedPorts;
+  if (c.compilation) {
     EmittedDesign lin, log;
-    if (!emitInto(*c, SelectorKind::Linear, false, work + "/linear", lin) ||
-        !emitInto(*c, SelectorKind::Log, false, work + "/log", log)) {
+    if (!emitInto(c, SelectorKind::Linear, work + "/linear", lin) ||
+        !emitInto(c, SelectorKind::Log, work + "/log", log)) {
       if (!keep) fs::remove_all(work, ec);
       return 1;
     }
@@ -96,18 +97,21 @@ int runEquiv(const EquivCmdOptions& o) {
     a = {"linear", lin.verilog};
     b = {"log", log.verilog};
     what = fmt::format("{} (module {}, {} pairs): linear vs log selector", o.common.file, module,
-                       c->program->pairs.size());
+                       c.design().pairs.size());
+    emittedPorts = lin.ports;
   }
 
-  // Port signedness for the counterexample, from the manifest beside the
-  // first file (gapps emit writes <module>.json next to <module>.v).
+  // Port signedness for the counterexample: the backend's port list for a
+  // program, the manifest beside the first of two given files (gapps emit
+  // writes <module>.json next to <module>.v).
   std::map<std::string, equiv::PortInfo> portInfo;
   {
-    std::vector<HdlPort> ports;
-    std::vector<bool> sign;
-    std::string manifest = eda::readFile((fs::path(a.verilog).parent_path() / (module + ".json")).string());
-    if (!manifest.empty() && portsFromManifest(manifest, ports, &sign).empty())
-      for (size_t i = 0; i < ports.size(); ++i) portInfo[ports[i].name] = {ports[i].width, sign[i]};
+    std::vector<HdlPort> ports = emittedPorts;
+    if (!c.compilation) {
+      std::string manifest = eda::readFile((fs::path(a.verilog).parent_path() / (module + ".json")).string());
+      if (manifest.empty() || !portsFromManifest(manifest, ports).empty()) ports.clear();
+    }
+    for (const HdlPort& p : ports) portInfo[p.name] = {p.width, p.isSigned};
   }
   std::cout << "gapps equiv: " << what << "\n";
   bool allProved = true, toolError = false;

@@ -142,12 +142,12 @@ void registerEval(CLI::App& app, int& exitCode) {
       exitCode = 2;
       return;
     }
-    auto c = compileOrReport(o->common);
-    if (!c) {
+    CompiledProgram c = compileOrReport(o->common);
+    if (!c.ok()) {
       exitCode = 1;
       return;
     }
-    exitCode = o->csv.empty() ? runOne(*c->program, *o) : runCsv(*c->program, o->csv);
+    exitCode = o->csv.empty() ? runOne(c.design(), *o) : runCsv(c.design(), o->csv);
   });
 }
 

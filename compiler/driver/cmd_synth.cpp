@@ -9,7 +9,6 @@
 #include <iostream>
 
 #include "eda/eda.h"
-#include "analysis/optimize.h"
 #include "support/output.h"
 #include "eda/synth.h"
 #include "driver/commands.h"
@@ -77,12 +76,11 @@ int runSynth(const SynthCmdOptions& o) {
     return 1;
   }
 
-  auto c = compileOrReport(o.common);
-  if (!c) return 1;
-  const size_t reducedPairs = c->program->pairs.size();
-  // -O: the optimised program replaces the reduced one, as in `gapps emit -O`
-  // (equivalent by proof, optimize.h); the report states both pair counts.
-  if (o.optimize) *c->program = optimizeProgram(*c->program, CheckOptions{});
+  // -O: the optimised program is the design, as in `gapps emit -O` (pipeline.h);
+  // the report states both pair counts.
+  CompiledProgram c = compileOrReport(o.common, o.optimize);
+  if (!c.ok()) return 1;
+  const size_t reducedPairs = c.reduced().pairs.size();
 
   bool keep = !o.outDir.empty();
   std::string work = keep ? o.outDir : eda::makeTempDir("gapps-synth-");
@@ -100,7 +98,7 @@ int runSynth(const SynthCmdOptions& o) {
 
   Report rep;
   rep.source = o.common.file;
-  rep.pairs = c->program->pairs.size();
+  rep.pairs = c.design().pairs.size();
   rep.optimized = o.optimize;
   // The options that decide the report's figures, as a command that remakes it.
   rep.command = fmt::format("gapps synth {} --selector {} --target {}", o.common.file, o.selector, o.target);
@@ -123,7 +121,7 @@ int runSynth(const SynthCmdOptions& o) {
   };
   for (SelectorKind k : kinds) {
     EmittedDesign e;
-    if (!emitInto(*c, k, o.optimize, work + "/" + selectorName(k), e)) {
+    if (!emitInto(c, k, work + "/" + selectorName(k), e)) {
       if (!keep) std::filesystem::remove_all(work, ec);
       return 1;
     }

@@ -27,29 +27,22 @@ struct TestbenchCmdOptions {
 };
 
 int runTestbench(const TestbenchCmdOptions& o) {
-  auto c = compileOrReport(o.common);
-  if (!c) return 1;
-  EmitOptions eo;
-  eo.selector = o.selector == "linear" ? SelectorKind::Linear : SelectorKind::Log;
-  eo.toolVersion = kVersion;
-  EmitResult r = emitVerilog(*c->program, c->sources, eo);
-  std::vector<Diagnostic> nameErrors;
-  VerilogNames names = assignVerilogNames(*c->program, c->sources, &nameErrors);
+  CompiledProgram c = compileOrReport(o.common);
+  if (!c.ok()) return 1;
+  EmitResult r = lowerCircuit(c, o.selector == "linear" ? SelectorKind::Linear : SelectorKind::Log, kVersion);
   if (!r.ok()) {
-    DiagEngine diags(c->sources);
-    for (auto& d : r.errors) diags.report(std::move(d));
-    std::cerr << diags.render();
-    std::cerr << "gapps: " << diags.errorCount() << " error" << (diags.errorCount() == 1 ? "" : "s")
-              << ", nothing written\n";
+    std::cerr << renderFailure(c.sources(), std::move(r.errors));
     return 1;
   }
+  std::vector<Diagnostic> nameErrors;
+  VerilogNames names = assignVerilogNames(c.design(), c.sources(), &nameErrors);
   sim::TestbenchOptions to;
   to.vectors = o.vectors;
   to.seed = o.seed;
   to.resetEvery = o.resetEvery;
   to.toolVersion = kVersion;
   to.selector = o.selector;
-  sim::Testbench tb = sim::generateTestbench(*c->program, names, to);
+  sim::Testbench tb = sim::generateTestbench(c.design(), names, to);
   std::string dir = o.outDir.empty() ? "." : o.outDir;
   std::string err = writeFilesAtomically({{dir + "/" + r.moduleName + ".v", r.verilog},
                                           {dir + "/" + r.moduleName + ".json", r.manifest},

@@ -9,7 +9,7 @@
 #include <memory>
 #include <string>
 
-#include "pipeline/compile.h"
+#include "pipeline/pipeline.h"
 
 namespace gapps::driver {
 
@@ -22,8 +22,9 @@ struct CommonOptions {
 
 // Adds FILE and --max-depth/--max-pairs/--strict to a subcommand.
 void addCommonOptions(CLI::App* sub, CommonOptions& o);
-// Compiles o.file and prints its diagnostics to stderr; nullptr on error.
-std::unique_ptr<Compilation> compileOrReport(const CommonOptions& o);
+// Compiles o.file (and with `optimize`, applies -O: pipeline.h) and prints its
+// diagnostics to stderr; on an error also the epilogue, and then !ok().
+CompiledProgram compileOrReport(const CommonOptions& o, bool optimize = false, const CheckOptions& optimizeWith = {});
 
 // Each command registers itself; `exitCode` is set by its callback.
 void registerReduce(CLI::App& app, int& exitCode);

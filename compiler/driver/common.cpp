@@ -18,18 +18,16 @@ void addCommonOptions(CLI::App* sub, CommonOptions& o) {
   sub->add_flag("--strict", o.strict, "treat warnings (a goal no rule matches, a value that wraps) as errors");
 }
 
-std::unique_ptr<Compilation> compileOrReport(const CommonOptions& o) {
-  CompileOptions co;
-  co.reduce.maxDepth = o.maxDepth;
-  co.reduce.maxPairs = o.maxPairs;
-  co.strict = o.strict;
-  auto c = compileFile(o.file, co);
-  std::cerr << c->diags.render();
-  if (!c->ok()) {
-    std::cerr << "gapps: " << c->diags.errorCount() << " error" << (c->diags.errorCount() == 1 ? "" : "s")
-              << ", nothing written\n";
-    return nullptr;
-  }
+CompiledProgram compileOrReport(const CommonOptions& o, bool optimize, const CheckOptions& optimizeWith) {
+  PipelineOptions po;
+  po.compile.reduce.maxDepth = o.maxDepth;
+  po.compile.reduce.maxPairs = o.maxPairs;
+  po.compile.strict = o.strict;
+  po.optimize = optimize;
+  po.optimizeWith = optimizeWith;
+  CompiledProgram c = compileProgram(o.file, po);
+  std::cerr << c.compilation->diags.render();
+  if (!c.ok()) std::cerr << failureEpilogue(c.compilation->diags.errorCount());
   return c;
 }
 

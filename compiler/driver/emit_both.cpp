@@ -12,32 +12,23 @@
 
 namespace gapps::driver {
 
-std::string portsFromManifest(const std::string& manifest, std::vector<HdlPort>& out, std::vector<bool>* isSigned) {
+std::string portsFromManifest(const std::string& manifest, std::vector<HdlPort>& out) {
   nlohmann::json j = nlohmann::json::parse(manifest, nullptr, false);
   if (j.is_discarded() || !j.contains("ports") || !j["ports"].is_array()) return "the manifest has no port list";
   out.clear();
-  if (isSigned) isSigned->clear();
   for (const auto& p : j["ports"]) {
     if (!p.contains("name") || !p.contains("direction") || !p.contains("width"))
       return "a manifest port lacks its name, direction or width";
-    out.push_back({p["name"].get<std::string>(), p["width"].get<int>(), p["direction"].get<std::string>() == "input"});
-    if (isSigned) isSigned->push_back(p.value("signed", false));
+    out.push_back({p["name"].get<std::string>(), p["width"].get<int>(), p["direction"].get<std::string>() == "input",
+                   p.value("signed", false), p.value("source_name", std::string())});
   }
   return "";
 }
 
-bool emitInto(const Compilation& c, SelectorKind k, bool optimized, const std::string& dir, EmittedDesign& out) {
-  EmitOptions eo;
-  eo.selector = k;
-  eo.toolVersion = kVersion;
-  eo.optimized = optimized;
-  EmitResult r = emitVerilog(*c.program, c.sources, eo);
+bool emitInto(const CompiledProgram& c, SelectorKind k, const std::string& dir, EmittedDesign& out) {
+  EmitResult r = lowerCircuit(c, k, kVersion);
   if (!r.ok()) {
-    DiagEngine diags(c.sources);
-    for (auto d : r.errors) diags.report(std::move(d));
-    std::cerr << diags.render();
-    std::cerr << "gapps: " << diags.errorCount() << " error" << (diags.errorCount() == 1 ? "" : "s")
-              << ", nothing written\n";
+    std::cerr << renderFailure(c.sources(), std::move(r.errors));
     return false;
   }
   std::error_code ec;
@@ -48,8 +39,8 @@ bool emitInto(const Compilation& c, SelectorKind k, bool optimized, const std::s
   out.dir = abs;
   out.module = r.moduleName;
   out.verilog = abs + "/" + r.moduleName + ".v";
+  out.ports = r.ports;
   std::string err = writeFilesAtomically({{out.verilog, r.verilog}, {abs + "/" + r.moduleName + ".json", r.manifest}});
-  if (err.empty()) err = portsFromManifest(r.manifest, out.ports);
   if (!err.empty()) {
     std::cerr << "gapps: " << err << "\n";
     return false;

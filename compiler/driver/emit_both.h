@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "eda/board.h"
-#include "pipeline/compile.h"
+#include "pipeline/pipeline.h"
 #include "verilog/verilog.h"
 
 namespace gapps::driver {
@@ -16,16 +16,15 @@ struct EmittedDesign {
   std::string dir;       // absolute; holds <module>.v and <module>.json
   std::string module;
   std::string verilog;   // absolute path of <module>.v
-  std::vector<HdlPort> ports;  // of <module>, from the manifest, in order
+  std::vector<HdlPort> ports;  // of <module>, from the backend, in order
 };
 
-// Emits c's program with selector `k` into `dir` (created). Diagnostics go to
-// stderr; returns false when nothing could be emitted or written.
-bool emitInto(const Compilation& c, SelectorKind k, bool optimized, const std::string& dir, EmittedDesign& out);
+// Emits c's design (lowerCircuit) with selector `k` into `dir` (created).
+// Diagnostics go to stderr; returns false when nothing could be emitted or written.
+bool emitInto(const CompiledProgram& c, SelectorKind k, const std::string& dir, EmittedDesign& out);
 
-// The ports of the manifest's "ports" array; "" or an error message. With
-// `isSigned`, also each port's signedness, in the same order.
-std::string portsFromManifest(const std::string& manifest, std::vector<HdlPort>& out,
-                              std::vector<bool>* isSigned = nullptr);
+// The ports of a manifest's "ports" array (of a Verilog file the user gave, with
+// its manifest beside it); "" or an error message.
+std::string portsFromManifest(const std::string& manifest, std::vector<HdlPort>& out);
 
 }  // namespace gapps::driver

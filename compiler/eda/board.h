@@ -17,14 +17,10 @@
 #include <string>
 #include <vector>
 
+#include "verilog/port.h"
+
 namespace gapps {
 
-// A port of an emitted Verilog module: `width` bits, input or output.
-struct HdlPort {
-  std::string name;
-  int width = 1;
-  bool isInput = true;
-};
 
 struct BoardPin {
   std::string name;  // port name (or `gpio[K]` for a free pin)

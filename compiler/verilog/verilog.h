@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "ir/program.h"
+#include "verilog/port.h"
 #include "support/source.h"
 
 namespace gapps {
@@ -43,12 +44,17 @@ struct EmitResult {
   std::string moduleName;          // the Verilog top module: the files are <moduleName>.v/.json
   std::string verilog;
   std::string manifest;            // JSON, keys in a fixed order, ending in a newline
+  std::vector<HdlPort> ports;      // of <moduleName>, in declaration order: clk, rst, inputs, fields, error
   bool ok() const { return errors.empty(); }
 };
 
 // Deterministic: the same program and options give byte-identical text.
 // Cost: O(nodes the pairs use + pairs x fields) time and output size.
 EmitResult emitVerilog(const Program& p, const SourceManager& sm, const EmitOptions& opts);
+
+// The options that decide an emitted file, as written on a command line
+// ("--selector log -O"): the header's "Regenerate with:" line and the manifest.
+std::string emitOptionsText(const EmitOptions& o);
 
 // Width in bits of field f's port (string fields: of the table index).
 int fieldPortWidth(const Program& p, size_t f);

@@ -89,7 +89,7 @@ TEST(Board, MapsFixedPinsByNameAndTheRestInPortOrder) {
   EXPECT_EQ(b.name, "Test board");
   ASSERT_EQ(b.free.size(), 4u);
   EXPECT_EQ(b.free[0].pin, "A1");  // ordered by index, not by line
-  std::vector<HdlPort> ports{{"clk", 1, true}, {"rst", 1, true}, {"x", 2, true}, {"error", 1, false}};
+  std::vector<HdlPort> ports{{"clk", 1, true, false, ""}, {"rst", 1, true, false, ""}, {"x", 2, true, false, ""}, {"error", 1, false, false, ""}};
   std::string pcf;
   ASSERT_EQ(mapPorts(b, "m", ports, &pcf), "");
   EXPECT_NE(pcf.find("set_io clk J3  # oscillator\n"), std::string::npos) << pcf;
@@ -99,7 +99,7 @@ TEST(Board, MapsFixedPinsByNameAndTheRestInPortOrder) {
   EXPECT_NE(pcf.find("set_io error B5\n"), std::string::npos) << pcf;
   EXPECT_EQ(pcf.find("A4"), std::string::npos) << pcf;
 
-  ports.push_back({"y", 3, false});  // rst, x, y: 1 + 2 + 3 = 6 bits for 4 free pins
+  ports.push_back({"y", 3, false, false, ""});  // rst, x, y: 1 + 2 + 3 = 6 bits for 4 free pins
   std::string e = mapPorts(b, "m", ports, &pcf);
   EXPECT_NE(e.find("module 'm' has 8 port bits, 6 of them to place on free pins, but board 'Test board'"),
             std::string::npos)
@@ -175,7 +175,7 @@ TEST(Synth, LongestWeightedPathOfALongChain) {
 }
 
 TEST(Synth, WrapperNamesNeverCollideWithPorts) {
-  std::vector<HdlPort> ports{{"clk", 1, true}, {"rst", 1, true}, {"pnr_x", 4, true}, {"y", 2, false}};
+  std::vector<HdlPort> ports{{"clk", 1, true, false, ""}, {"rst", 1, true, false, ""}, {"pnr_x", 4, true, false, ""}, {"y", 2, false, false, ""}};
   std::string v = synth::wrapperVerilog("m", ports, false);
   EXPECT_NE(v.find("module m_pnr ("), std::string::npos);
   EXPECT_NE(v.find("reg  [3:0] pnr__pnr_x;"), std::string::npos) << v;  // one more underscore

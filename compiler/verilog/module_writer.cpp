@@ -1,0 +1,273 @@
+// The Verilog text of a reduced program: see module_writer.h; verilog.cpp's
+// header comment gives the lowering rules and the names of the wires.
+#include "verilog/module_writer.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "verilog/selector.h"
+#include "verilog/text.h"
+
+namespace gapps::vlog {
+
+std::string ModuleWriter::portList(bool top, bool registered) {
+  struct Row {
+    std::string type, name, comment;
+  };
+  std::vector<Row> rows;
+  if (top) {
+    rows.push_back({"input  wire", "clk", ""});
+    rows.push_back({"input  wire", "rst", "synchronous, active high: fields to their defaults, error to 0"});
+  }
+  for (size_t i = 0; i < p_.inputs().size(); ++i) {
+    const InputDecl& in = p_.inputs()[i];
+    ValueType t = in.type.valueType();
+    rows.push_back({"input  wire " + decl(t.width, t.isSigned, in.type.kind == VType::Bool), names_.inputs[i],
+                    commentSafe(in.name + ": " + in.type.str())});
+  }
+  const char* out = registered ? "output reg  " : "output wire ";
+  for (size_t f = 0; f < fields().size(); ++f) {
+    const FieldDecl& fd = fields()[f];
+    std::string c = fd.name + ": " + fd.type.str() + ", default ";
+    if (fd.type.kind == VType::Str)
+      c += "index 0 " + quote(fd.dfltString) + " (table: in " + names_.core + " and the manifest)";
+    else if (fd.type.kind == VType::Bool) c += fd.dflt ? "true" : "false";
+    else c += toString(fd.dflt);
+    rows.push_back({out + decl(fieldPortWidth(p_, f), fd.type.kind == VType::Int && fd.type.isSigned,
+                               fd.type.kind == VType::Bool),
+                    names_.fields[f], commentSafe(c)});
+  }
+  rows.push_back({std::string(out), "error", "no pair applies"});
+  size_t tw = 0, nw = 0;
+  for (const Row& r : rows) {
+    tw = std::max(tw, r.type.size());
+    nw = std::max(nw, r.name.size() + 1);
+  }
+  std::string s;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const Row& r = rows[i];
+    std::string nm = r.name + (i + 1 < rows.size() ? "," : "");
+    std::string line = fmt::format("    {:<{}} {:<{}}", r.type, tw, nm, nw);
+    if (!r.comment.empty()) line += "  // " + r.comment;
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    s += line + "\n";
+  }
+  return s;
+}
+
+std::string ModuleWriter::stringTablesComment() const {
+  std::string s;
+  for (size_t f = 0; f < fields().size(); ++f) {
+    if (!isStrField(f)) continue;
+    s += fmt::format("    // {} (string field '{}'): index ->", names_.fields[f], commentSafe(fields()[f].name));
+    const auto& t = p_.stringTables[f];
+    for (size_t i = 0; i < t.size(); ++i) s += fmt::format("{} {} {}", i ? "," : "", i, commentSafe(quote(t[i])));
+    s += "\n";
+  }
+  return s;
+}
+
+std::string ModuleWriter::coreModule(EmitResult* r) {
+  const size_t nf = fields().size();
+  std::string body = low_.expressionWires();
+  // Pairs.
+  body += "\n    // ---- pairs, in priority order: p<k>_<goal>_cond, and each field's stored value\n";
+  for (size_t k = 0; k < p_.pairs.size(); ++k) {
+    const Pair& pr = p_.pairs[k];
+    std::string where = "at " + sm_.format(pr.origin.formLoc);
+    if (pr.origin.ruleLoc.valid()) where += ", rule at " + sm_.format(pr.origin.ruleLoc);
+    body += fmt::format("    // pair {}: {} {}\n", k, commentSafe(pr.origin.goal), commentSafe(where));
+    body += fmt::format("    wire {} = {};\n", condWire(k), low_.ref(pr.cond));
+    for (size_t f = 0; f < nf; ++f) {
+      const FieldDecl& fd = fields()[f];
+      NodeId a = pr.action[f];
+      int w = fieldPortWidth(p_, f);
+      std::string val, note;
+      if (a == kNoNode) {
+        val = defaultLit(f);
+        note = "unspecified: the default";
+      } else if (fd.type.kind == VType::Str) {
+        if (dag_.node(a).type.kind != VType::Str) low_.fail("a non-string action for a string field");
+        val = low_.fieldRef(a, f);
+        if (dag_.node(a).op == Op::Const) note = quote(dag_.stringOf(dag_.node(a).value));
+      } else if (fd.type.kind == VType::Bool) {
+        if (dag_.node(a).type.kind != VType::Bool) low_.fail("a non-bool action for a bool field");
+        val = low_.ref(a);
+      } else {
+        const ValueType& t = dag_.node(a).type;
+        if (t.kind != VType::Int) low_.fail("a non-integer action for an integer field");
+        val = low_.bits(a, w - 1, 0);
+        ValueType ft = fd.type.valueType();
+        if (t.lo < ft.lo || t.hi > ft.hi)
+          note = fmt::format("wraps: [{}, {}] stored modulo 2^{} into {}", toString(t.lo), toString(t.hi),
+                             w, fd.type.str());
+      }
+      std::string line = fmt::format("    wire {}{} = {};", decl(w, fd.type.kind == VType::Int && fd.type.isSigned,
+                                                                     fd.type.kind == VType::Bool),
+                                     actionWire(k, f), val);
+      if (!note.empty()) line += "  // " + commentSafe(note);
+      body += line + "\n";
+    }
+  }
+  body += "\n" + selector();
+  // Outputs.
+  body += "\n    // ---- outputs: slices of the selected vector; error when no pair applies\n";
+  int hi = dataWidth() - 1;
+  for (size_t f = 0; f < nf; ++f) {
+    int w = fieldPortWidth(p_, f);
+    if (w == dataWidth())
+      body += fmt::format("    assign {} = {}out;\n", names_.fields[f], names_.sel);
+    else if (w == 1)
+      body += fmt::format("    assign {} = {}out[{}];\n", names_.fields[f], names_.sel, hi);
+    else
+      body += fmt::format("    assign {} = {}out[{}:{}];\n", names_.fields[f], names_.sel, hi, hi - w + 1);
+    hi -= w;
+  }
+  body += fmt::format("    assign error = ~{}any;\n", names_.sel);
+  body += low_.unusedSink();
+
+  if (!low_.internalError().empty()) {
+    r->errors.push_back({Severity::Error, Loc{}, "internal error in the Verilog backend: " + low_.internalError(), {}});
+    return "";
+  }
+  std::string s;
+  s += fmt::format("// {}: the combinational core of '{}'. The output is the action of the first pair\n",
+                   names_.core, commentSafe(p_.module->name));
+  s += "// whose condition holds; unspecified fields and the no-pair case take the defaults.\n";
+  // (A comment that starts with the word "verilator" is a Verilator metacomment.)
+  s += "// The file holds two modules by design, so the lint rule of one module per file\n";
+  s += "// (DECLFILENAME) is switched off around this declaration only.\n";
+  s += "/* verilator lint_off DECLFILENAME */\n";
+  s += fmt::format("module {} (\n", names_.core);
+  s += "/* verilator lint_on DECLFILENAME */\n";
+  s += portList(false, false);
+  s += ");\n";
+  std::string tables = stringTablesComment();
+  if (!tables.empty()) s += "    // String fields are table indices:\n" + tables;
+  if (low_.usedGlobalIds()) {
+    s += "    // Strings inside conditions are compared as program-wide ids:";
+    for (size_t i = 0; i < dag_.stringCount(); ++i)
+      s += fmt::format("{} {} {}", i ? "," : "", i, commentSafe(quote(dag_.stringOf(static_cast<i128>(i)))));
+    s += "\n";
+  }
+  if (!tables.empty() || low_.usedGlobalIds()) s += "\n";
+  s += body;
+  s += "endmodule\n";
+  return s;
+}
+
+std::string ModuleWriter::defaultLit(size_t f) const {
+  const FieldDecl& fd = fields()[f];
+  if (fd.type.kind == VType::Bool) return fd.dflt ? "1'b1" : "1'b0";
+  int w = fieldPortWidth(p_, f);
+  if (fd.type.kind == VType::Str) return fmt::format("{}'d0", w);
+  return constBits(fd.dflt, w - 1, 0);
+}
+
+int ModuleWriter::dataWidth() const {
+  int w = 0;
+  for (size_t f = 0; f < fields().size(); ++f) w += fieldPortWidth(p_, f);
+  return w;
+}
+
+// Pair k's wires: <stem>_<cond> and <stem>_<field>, the stem <pair><k>_<goal>
+// naming the goal the pair came from (VerilogNames).
+std::string ModuleWriter::condWire(size_t k) const {
+  return names_.condWire(k);
+}
+std::string ModuleWriter::actionWire(size_t k, size_t f) const {
+  return names_.actionWire(k, f);
+}
+
+std::string ModuleWriter::pairData(size_t k) const {
+  if (fields().size() == 1) return actionWire(k, 0);
+  std::string s = "{";
+  for (size_t f = 0; f < fields().size(); ++f) s += (f ? ", " : "") + actionWire(k, f);
+  return s + "}";
+}
+
+std::string ModuleWriter::selector() const {
+  SelectorSpec s;
+  s.kind = opts_.selector;
+  s.width = dataWidth();
+  s.dflt = "{";
+  for (size_t f = 0; f < fields().size(); ++f) s.dflt += (f ? ", " : "") + defaultLit(f);
+  s.dflt += "}";
+  if (fields().size() == 1) s.dflt = defaultLit(0);
+  for (size_t k = 0; k < p_.pairs.size(); ++k) {
+    s.conds.push_back(condWire(k));
+    s.data.push_back(pairData(k));
+  }
+  s.prefix = names_.sel;
+  return SelectorWriter(std::move(s)).text();
+}
+
+// ---- the registered top ----------------------------------------------------------------
+std::string ModuleWriter::topModule() {
+  std::string s;
+  s += fmt::format("// {}: the circuit of program '{}', outputs registered. Inputs are sampled at\n",
+                   names_.module, commentSafe(p_.module->name));
+  s += "// the rising edge of clk and the outputs hold the core's result from that edge on:\n";
+  s += "// one clock of latency.\n";
+  s += fmt::format("module {} (\n", names_.module);
+  s += portList(true, true);
+  s += ");\n";
+  for (size_t f = 0; f < fields().size(); ++f) {
+    const FieldDecl& fd = fields()[f];
+    s += fmt::format("    wire {}{}_{};\n",
+                     decl(fieldPortWidth(p_, f), fd.type.kind == VType::Int && fd.type.isSigned,
+                          fd.type.kind == VType::Bool),
+                     names_.coreInst, names_.fields[f]);
+  }
+  s += fmt::format("    wire {}_error;\n\n", names_.coreInst);
+  s += fmt::format("    {} {} (\n", names_.core, names_.coreInst);
+  std::vector<std::pair<std::string, std::string>> conns;
+  for (const std::string& in : names_.inputs) conns.push_back({in, in});
+  for (const std::string& f : names_.fields) conns.push_back({f, names_.coreInst + "_" + f});
+  conns.push_back({"error", names_.coreInst + "_error"});
+  size_t nw = 0;
+  for (const auto& c : conns) nw = std::max(nw, c.first.size());
+  for (size_t i = 0; i < conns.size(); ++i)
+    s += fmt::format("        .{:<{}} ({}){}\n", conns[i].first, nw, conns[i].second,
+                     i + 1 < conns.size() ? "," : "");
+  s += "    );\n\n";
+  s += "    always @(posedge clk) begin\n";
+  s += "        if (rst) begin\n";
+  for (size_t f = 0; f < fields().size(); ++f)
+    s += fmt::format("            {} <= {};\n", names_.fields[f], defaultLit(f));
+  s += "            error <= 1'b0;\n";
+  s += "        end else begin\n";
+  for (size_t f = 0; f < fields().size(); ++f)
+    s += fmt::format("            {} <= {}_{};\n", names_.fields[f], names_.coreInst, names_.fields[f]);
+  s += fmt::format("            error <= {}_error;\n", names_.coreInst);
+  s += "        end\n";
+  s += "    end\n";
+  s += "endmodule\n";
+  return s;
+}
+
+std::string ModuleWriter::header() const {
+  const std::string& src = p_.module->mainFile;
+  std::string s;
+  s += fmt::format("// {}.v: generated by gapps {} from {}; do not edit.\n", names_.module, opts_.toolVersion,
+                   commentSafe(src));
+  s += fmt::format("// Regenerate with: gapps emit {} {}\n", commentSafe(src), commentSafe(emitOptionsText(opts_)));
+  s += fmt::format("// Program '{}': {} inputs, {} fields, {} pairs; ports and encodings in {}.json.\n",
+                   commentSafe(p_.module->name), p_.inputs().size(), fields().size(), p_.pairs.size(),
+                   names_.module);
+  s += "//\n";
+  s += fmt::format("// Module {}: registered outputs one clock after the inputs; rst (synchronous,\n",
+                   names_.module);
+  s += "// active high) loads the field defaults and error = 0.\n";
+  s += fmt::format("// Module {}: the combinational core, whose depth is the circuit's.\n", names_.core);
+  s += "//\n";
+  s += "// Every expression node is a wire of its exact width; operands are extended or\n";
+  s += "// truncated explicitly, so Verilog's sizing and signedness rules decide nothing and\n";
+  s += "// the circuit computes what `gapps eval` computes. Merger functions and mergeability\n";
+  s += "// tests not decided at compile time are part of the pairs' conditions and actions.\n";
+  s += "// The selector is generated logic (not an instance of hdl/), one wire per node.\n\n";
+  return s;
+}
+
+}  // namespace gapps::vlog

@@ -1,0 +1,45 @@
+// The Verilog text of a reduced program: the file header, the combinational
+// core (ports, expression wires, a wire per pair and field, the selector, the
+// outputs) and the registered top. Expression texts come from ExprLowering,
+// the selector from SelectorWriter, every name from VerilogNames.
+#pragma once
+
+#include <string>
+
+#include "support/source.h"
+#include "verilog/lowering.h"
+#include "verilog/verilog.h"
+
+namespace gapps::vlog {
+
+class ModuleWriter {
+public:
+  ModuleWriter(const Program& p, const SourceManager& sm, const EmitOptions& o, const VerilogNames& names,
+               ExprLowering& low)
+      : p_(p), dag_(p.dag), sm_(sm), opts_(o), names_(names), low_(low) {}
+
+  std::string coreModule(EmitResult* r);
+  std::string topModule();
+  std::string header() const;
+
+private:
+  const std::vector<FieldDecl>& fields() const { return p_.fields(); }
+  bool isStrField(size_t f) const { return fields()[f].type.kind == VType::Str; }
+  std::string portList(bool top, bool registered);
+  std::string stringTablesComment() const;
+  std::string defaultLit(size_t f) const;
+  int dataWidth() const;
+  std::string condWire(size_t k) const;
+  std::string actionWire(size_t k, size_t f) const;
+  std::string pairData(size_t k) const;
+  std::string selector() const;
+
+  const Program& p_;
+  const ExprDag& dag_;
+  const SourceManager& sm_;
+  const EmitOptions& opts_;
+  const VerilogNames& names_;
+  ExprLowering& low_;
+};
+
+}  // namespace gapps::vlog
