@@ -45,12 +45,15 @@ target_link_libraries(gapps_core PRIVATE ${Z3_LIB})
 # and the harness, a shared library that every Verilator model `gapps cosim` builds links, so
 # that a model always runs this build's evaluator and a change to it rebuilds no model.
 file(GLOB GAPPS_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/sim/*.cpp)
-list(REMOVE_ITEM GAPPS_SIM_SOURCES ${CMAKE_SOURCE_DIR}/sim/harness.cpp)
+# The harnesses that models link (vectors, closed loop, serial interface) go into the shared library.
+set(GAPPS_HARNESS_SOURCES ${CMAKE_SOURCE_DIR}/sim/harness.cpp ${CMAKE_SOURCE_DIR}/sim/plant_harness.cpp
+  ${CMAKE_SOURCE_DIR}/sim/uart_harness.cpp)
+list(REMOVE_ITEM GAPPS_SIM_SOURCES ${GAPPS_HARNESS_SOURCES})
 add_library(gapps_sim STATIC ${GAPPS_SIM_SOURCES})
 target_include_directories(gapps_sim PUBLIC ${CMAKE_SOURCE_DIR}/sim)
 target_link_libraries(gapps_sim PUBLIC gapps_core)
 set_target_properties(gapps_core gapps_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
-add_library(gapps_harness SHARED ${CMAKE_SOURCE_DIR}/sim/harness.cpp)
+add_library(gapps_harness SHARED ${GAPPS_HARNESS_SOURCES})
 target_link_libraries(gapps_harness PRIVATE gapps_sim gapps_core CLI11::CLI11)
 
 file(GLOB GAPPS_DRIVER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/compiler/driver/*.cpp)

@@ -106,6 +106,7 @@ const PortInfo kInputs[] = {
       "const gapps::sim::ModelInfo kInfo = {{\"{}\", \"{}\", \"{}\", \"{}\", {}, VM_TRACE != 0, {}, kInputs, {}, kFields, {}, "
       "kCondWires}};\n",
       names.module, o.selector, o.verilogHash, o.toolVersion, o.emitted ? "true" : "false", ni, nf, p.pairs.size());
+  if (o.plant) g += "#include \"plant_harness.h\"\n";
   g += R"(
 class Glue final : public gapps::sim::Model {
 public:
@@ -193,8 +194,9 @@ std::unique_ptr<gapps::sim::Model> makeModel() { return std::make_unique<Glue>()
 
 }  // namespace
 
-int main(int argc, char** argv) { return gapps::sim::harnessMain(argc, argv, kInfo, makeModel); }
-)";
+int main(int argc, char** argv) { return gapps::sim::)";
+  g += o.plant ? "plantHarnessMain(argc, argv, kInfo, makeModel, gapps::sim::makePlant); }\n"
+               : "harnessMain(argc, argv, kInfo, makeModel); }\n";
   return s;
 }
 

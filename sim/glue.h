@@ -25,6 +25,9 @@ struct GlueOptions {
   std::string verilogHash;  // hashText() of the design's Verilog
   bool emitted = true;      // the design is `gapps emit` output for this program
   std::string toolVersion;  // the gapps version that emitted it
+  // Closed loop (plant_harness.h): main() runs plantHarnessMain with the plant that
+  // the model's plant source defines, instead of the vector harness.
+  bool plant = false;
 };
 
 struct ModelSources {

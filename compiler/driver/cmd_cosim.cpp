@@ -12,11 +12,6 @@
 // run had no mismatch, 1 on a mismatch, a compile error or a failed build, 2 on
 // bad usage.
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <cerrno>
-#include <cstring>
 #include <iostream>
 
 #include "../../sim/glue.h"
@@ -26,9 +21,8 @@
 #include "../verilog.h"
 #include "../verilog_names.h"
 #include "commands.h"
+#include "cosim_loop.h"
 #include "cosim_model.h"
-
-extern char** environ;
 
 namespace gapps::driver {
 
@@ -49,26 +43,11 @@ struct CosimOptions {
   bool noProgress = false;
   bool optimize = false;
   std::string only;
+  LoopOptions loop;       // --plant: the closed loop (cosim_loop.h)
+  InterfaceOptions iface;  // --interface uart: the serial top, bit by bit
 };
 
-// Runs the harness with this process's stdout and stderr; its exit status.
-int runHarness(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid;
-  int e = posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ);
-  if (e != 0) {
-    std::cerr << fmt::format("gapps cosim: cannot run '{}': {}\n", argv[0], std::strerror(e));
-    return 1;
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  std::cerr << fmt::format("gapps cosim: the harness was killed by signal {}\n", WTERMSIG(status));
-  return 1;
-}
+int runHarness(const std::vector<std::string>& argv) { return runHarnessProcess(argv); }
 
 // wave.vcd -> wave.log.vcd when both selectors run.
 std::string vcdFor(const std::string& vcd, const std::string& selector, bool both) {
@@ -79,6 +58,27 @@ std::string vcdFor(const std::string& vcd, const std::string& selector, bool bot
 }
 
 int runCosim(const CosimOptions& o, bool selectorGiven) {
+  if (!o.loop.plant.empty() || o.iface.uart()) {
+    // One selector (log unless given), one model; --verilog, --vcd, --only and -O are the vector harness's.
+    if (!o.verilog.empty() || !o.vcd.empty() || !o.only.empty() || o.optimize || (o.selector == "both" && selectorGiven)) {
+      std::cerr << "gapps cosim: --plant and --interface uart take one --selector and no --verilog, --vcd, --only or -O\n";
+      return 2;
+    }
+    if (!o.loop.plant.empty() && o.iface.uart()) {
+      std::cerr << "gapps cosim: --plant runs the circuit itself, not through --interface uart: give one of them\n";
+      return 2;
+    }
+    ModelBuildOptions b;
+    b.selector = selectorGiven ? o.selector : "log";
+    b.cacheDir = o.cacheDir;
+    b.jobs = o.jobs;
+    b.rebuild = o.rebuild;
+    b.noProgress = o.noProgress;
+    b.vectors = o.vectors;
+    b.seed = o.seed;
+    b.show = o.show;
+    return o.iface.uart() ? runUartCosim(o.common, o.iface, b) : runClosedLoop(o.common, o.loop, b);
+  }
   if (!o.verilog.empty() && selectorGiven) {
     std::cerr << "gapps cosim: --verilog co-simulates the given file; --selector does not apply\n";
     return 2;
@@ -238,7 +238,26 @@ void registerCosim(CLI::App& app, int& exitCode) {
   sub->add_option("--only", o->only,
                   "benchmarking: run only the model or only the evaluator over the vectors and report the speed")
       ->check(CLI::IsMember({"model", "evaluator"}));
-  sub->callback([o, selOpt, &exitCode] { exitCode = runCosim(*o, selOpt->count() > 0); });
+  sub->add_option("--plant", o->loop.plant,
+                  "closed loop: a plant source (sim/plant.h; e.g. sim/plants/diff_drive_room.cpp) compiled with the "
+                  "circuit; each step feeds its sensors to the circuit and the evaluator (which must agree) and its "
+                  "outputs to the plant; exit 1 when the plant's goal does not hold");
+  sub->add_option("--steps", o->loop.steps, "--plant: control steps per start pose before giving up (default 3000)")
+      ->check(CLI::Range(static_cast<uint64_t>(1), static_cast<uint64_t>(100000000)));
+  sub->add_option("--start", o->loop.start, "--plant: run only this start pose (default all)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--trace", o->loop.trace, "--plant: write the trajectory as CSV to this file");
+  sub->add_option("--svg", o->loop.svg, "--plant: write the trajectory as an SVG picture to this file");
+  addInterfaceOptions(sub, o->iface);
+  sub->callback([o, selOpt, &exitCode] {
+    bool loopOnly = o->loop.plant.empty() && (!o->loop.trace.empty() || !o->loop.svg.empty() || o->loop.start >= 0);
+    if (loopOnly) {
+      std::cerr << "gapps cosim: --trace, --svg and --start go with --plant\n";
+      exitCode = 2;
+      return;
+    }
+    exitCode = runCosim(*o, selOpt->count() > 0);
+  });
 }
 
 }  // namespace gapps::driver

@@ -9,6 +9,7 @@
 #include "../output.h"
 #include "../verilog.h"
 #include "commands.h"
+#include "interface_opt.h"
 
 namespace gapps::driver {
 
@@ -19,6 +20,7 @@ struct EmitCmdOptions {
   std::string outDir = "out";
   std::string selector = "log";
   bool optimize = false;
+  InterfaceOptions iface;
 };
 
 }  // namespace
@@ -35,6 +37,7 @@ void registerEmit(CLI::App& app, int& exitCode) {
       ->check(CLI::IsMember({"linear", "log"}));
   sub->add_flag("-O,--optimize", o->optimize,
                 "drop the pairs `gapps check` proves dead and the conjuncts (prio guards) it proves implied");
+  addInterfaceOptions(sub, o->iface);
   sub->callback([o, &exitCode] {
     auto c = compileOrReport(o->common);
     if (!c) {
@@ -58,7 +61,17 @@ void registerEmit(CLI::App& app, int& exitCode) {
     }
     std::string dir = o->outDir.empty() ? "." : o->outDir;
     std::string v = dir + "/" + r.moduleName + ".v", j = dir + "/" + r.moduleName + ".json";
-    std::string err = writeFilesAtomically({{v, r.verilog}, {j, r.manifest}});
+    std::vector<OutputFile> files = {{v, r.verilog}, {j, r.manifest}};
+    UartEmitResult u;  // --interface uart: the serial top and the host header, written with the rest
+    if (o->iface.uart()) {
+      if (!emitUartFor(*c->program, c->sources, o->iface, "emit", u)) {
+        exitCode = 1;
+        return;
+      }
+      files.push_back({dir + "/" + u.topModule + ".v", u.verilog});
+      files.push_back({dir + "/" + u.headerName, u.header});
+    }
+    std::string err = writeFilesAtomically(files);
     if (!err.empty()) {
       std::cerr << "gapps emit: " << err << "\n";
       exitCode = 1;
@@ -66,6 +79,11 @@ void registerEmit(CLI::App& app, int& exitCode) {
     }
     std::cout << fmt::format("wrote {} and {} ({} pairs, {} selector)\n", v, j, c->program->pairs.size(),
                              o->selector);
+    if (o->iface.uart())
+      std::cout << fmt::format("wrote {}/{}.v (top {}: ports clk, rx, tx, error; {} baud) and {}/{} ({} input and {} "
+                               "output registers)\n",
+                               dir, u.topModule, u.topModule, o->iface.baud, dir, u.headerName, u.map.inputs.size(),
+                               u.map.outputs.size());
     exitCode = 0;
   });
 }

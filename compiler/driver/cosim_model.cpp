@@ -194,6 +194,8 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
   key.add(uint64_t{r.trace}).add(uint64_t{r.givenVerilog});
   for (const std::string& l : link) key.add(l);
   key.addFile(simIncludeDir() + "/model.h");
+  for (const auto& [name, text] : r.extraSources) key.add(name).add(text);
+  for (const std::string& f : r.keyFiles) key.addFile(f);
   const std::string entry = dir + "/model-" + key.hex();
   const std::string harness = entry + "/harness";
   if (!r.rebuild && isExecutable(harness)) {
@@ -202,10 +204,12 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
   }
 
   const std::string build = freshDir(dir, "build-");
-  std::string werr = writeFilesAtomically({{build + "/dut.v", r.verilog},
-                                           {build + "/wrapper.v", r.wrapper},
-                                           {build + "/glue.cpp", r.glue},
-                                           {build + "/model.vlt", r.config}});
+  std::vector<OutputFile> sources = {{build + "/dut.v", r.verilog},
+                                     {build + "/wrapper.v", r.wrapper},
+                                     {build + "/glue.cpp", r.glue},
+                                     {build + "/model.vlt", r.config}};
+  for (const auto& [name, text] : r.extraSources) sources.push_back({build + "/" + name, text});
+  std::string werr = writeFilesAtomically(sources);
   if (!werr.empty()) {
     *err = werr;
     return "";
@@ -232,6 +236,7 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
   argv.push_back("-MAKEFLAGS");
   argv.push_back(makeflags);
   for (const char* a : {"model.vlt", "dut.v", "wrapper.v", "glue.cpp"}) argv.push_back(a);
+  for (const auto& src : r.extraSources) argv.push_back(src.first);
 
   std::cerr << fmt::format("gapps cosim: building the Verilator model of '{}' ({}){}; log in {}/build.log\n",
                            r.module, r.label, rtObjects.empty() ? ", with Verilator's runtime" : "", build);

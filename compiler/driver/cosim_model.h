@@ -27,6 +27,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace gapps::driver {
 
@@ -41,6 +43,10 @@ struct ModelRequest {
   bool rebuild = false;       // ignore a cached entry
   int jobs = 2;               // make -j
   std::string cacheDir;       // empty: the default
+  // More C++ sources compiled into the model (a plant: name in the build
+  // directory, text) and more headers its key covers (paths): both part of the key.
+  std::vector<std::pair<std::string, std::string>> extraSources;
+  std::vector<std::string> keyFiles;
 };
 
 // The cache directory to use: `requested` if given, else the default above.

@@ -1,0 +1,166 @@
+// The closed-loop and serial-interface co-simulations: see cosim_loop.h.
+#include "cosim_loop.h"
+
+#include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstring>
+#include <iostream>
+
+#include "../../sim/glue.h"
+#include "../../sim/hash.h"
+#include "../../sim/uart_glue.h"
+#include "../eda.h"
+#include "../verilog.h"
+#include "../verilog_names.h"
+#include "cosim_model.h"
+
+extern char** environ;
+
+namespace gapps::driver {
+
+int runHarnessProcess(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid;
+  int e = posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ);
+  if (e != 0) {
+    std::cerr << fmt::format("gapps cosim: cannot run '{}': {}\n", argv[0], std::strerror(e));
+    return 1;
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  std::cerr << fmt::format("gapps cosim: the harness was killed by signal {}\n", WTERMSIG(status));
+  return 1;
+}
+
+namespace {
+
+std::string simDir() { return std::string(GAPPS_SOURCE_DIR) + "/sim"; }
+
+// Compiles the program and names its ports; the emitted Verilog with `selector`.
+bool compileAndEmit(const CommonOptions& co, const std::string& selector, std::unique_ptr<Compilation>& c,
+                    VerilogNames& names, std::string& verilog) {
+  c = compileOrReport(co);
+  if (!c) return false;
+  std::vector<Diagnostic> nameErrors;
+  names = assignVerilogNames(*c->program, c->sources, &nameErrors);
+  EmitOptions eo;
+  eo.selector = selector == "linear" ? SelectorKind::Linear : SelectorKind::Log;
+  eo.toolVersion = kVersion;
+  EmitResult r = emitVerilog(*c->program, c->sources, eo);
+  for (auto& d : r.errors) nameErrors.push_back(std::move(d));
+  if (!nameErrors.empty()) {
+    DiagEngine diags(c->sources);
+    for (auto& d : nameErrors) diags.report(std::move(d));
+    std::cerr << diags.render();
+    return false;
+  }
+  verilog = std::move(r.verilog);
+  return true;
+}
+
+std::vector<std::string> compileArgs(const std::string& harness, const CommonOptions& co) {
+  std::vector<std::string> argv = {harness, co.file, "--max-depth", std::to_string(co.maxDepth), "--max-pairs",
+                                   std::to_string(co.maxPairs)};
+  if (co.strict) argv.push_back("--strict");
+  return argv;
+}
+
+}  // namespace
+
+int runClosedLoop(const CommonOptions& co, const LoopOptions& l, const ModelBuildOptions& b) {
+  bool ok = false;
+  std::string plantText = eda::readFile(l.plant, &ok);
+  if (!ok) {
+    std::cerr << fmt::format("gapps cosim: cannot read the plant '{}'\n", l.plant);
+    return 2;
+  }
+  std::unique_ptr<Compilation> c;
+  VerilogNames names;
+  std::string verilog;
+  if (!compileAndEmit(co, b.selector, c, names, verilog)) return 1;
+  sim::GlueOptions go;
+  go.selector = b.selector;
+  go.verilogHash = sim::hashText(verilog);
+  go.toolVersion = kVersion;
+  go.plant = true;
+  sim::ModelSources src = sim::generateModelSources(*c->program, names, go);
+  ModelRequest req;
+  req.module = names.module;
+  req.label = b.selector + " selector, plant " + l.plant;
+  req.verilog = verilog;
+  req.wrapperModule = src.wrapperModule;
+  req.wrapper = src.wrapper;
+  req.glue = src.glue;
+  req.config = src.config;
+  req.rebuild = b.rebuild;
+  req.jobs = b.jobs;
+  req.cacheDir = b.cacheDir;
+  // The plant is compiled into the model: its text is part of the key, and so
+  // are the headers it and the glue include.
+  req.extraSources = {{"plant.cpp", plantText}};
+  req.keyFiles = {simDir() + "/plant.h", simDir() + "/plant_harness.h"};
+  std::string err;
+  std::string harness = ensureModel(req, &err);
+  if (harness.empty()) {
+    std::cerr << "gapps cosim: error: " << err << "\n";
+    return 1;
+  }
+  std::vector<std::string> argv = compileArgs(harness, co);
+  argv.insert(argv.end(), {"--steps", std::to_string(l.steps)});
+  if (l.start >= 0) argv.insert(argv.end(), {"--start", std::to_string(l.start)});
+  if (!l.trace.empty()) argv.insert(argv.end(), {"--trace", l.trace});
+  if (!l.svg.empty()) argv.insert(argv.end(), {"--svg", l.svg});
+  std::cout << std::flush;
+  return runHarnessProcess(argv);
+}
+
+int runUartCosim(const CommonOptions& co, const InterfaceOptions& i, const ModelBuildOptions& b) {
+  std::unique_ptr<Compilation> c;
+  VerilogNames names;
+  std::string verilog;
+  if (!compileAndEmit(co, b.selector, c, names, verilog)) return 1;
+  UartEmitResult u;
+  if (!emitUartFor(*c->program, c->sources, i, "cosim", u)) return 1;
+  std::string design = verilog + "\n" + u.verilog;
+  sim::UartGlueOptions go;
+  go.topModule = u.topModule;
+  go.clockHz = i.clockHz;
+  go.baud = i.baud;
+  go.timeoutBits = i.timeoutBits;
+  go.verilogHash = sim::hashText(design);
+  go.selector = b.selector;
+  sim::ModelSources src = sim::generateUartModelSources(names, go);
+  ModelRequest req;
+  req.module = u.topModule;
+  req.label = b.selector + " selector, serial interface";
+  req.verilog = design;
+  req.wrapperModule = src.wrapperModule;
+  req.wrapper = src.wrapper;
+  req.glue = src.glue;
+  req.config = src.config;
+  req.rebuild = b.rebuild;
+  req.jobs = b.jobs;
+  req.cacheDir = b.cacheDir;
+  req.keyFiles = {simDir() + "/uart_model.h"};
+  std::string err;
+  std::string harness = ensureModel(req, &err);
+  if (harness.empty()) {
+    std::cerr << "gapps cosim: error: " << err << "\n";
+    return 1;
+  }
+  std::vector<std::string> argv = compileArgs(harness, co);
+  argv.insert(argv.end(), {"--vectors", std::to_string(b.vectors), "--seed", std::to_string(b.seed), "--show",
+                           std::to_string(b.show), "--baud", std::to_string(i.baud), "--clock-hz",
+                           std::to_string(i.clockHz), "--uart-timeout", std::to_string(i.timeoutBits)});
+  std::cout << std::flush;
+  return runHarnessProcess(argv);
+}
+
+}  // namespace gapps::driver
