@@ -343,9 +343,14 @@ std::string runDesign(const Design& d, const Options& opts, SelectorResult& out,
   }
 
   Ice40Result r;
+  // What is placed and routed: the module, or the top given in d.pnrTop.
+  const std::string& P = d.pnrTop.empty() ? M : d.pnrTop;
+  const std::vector<HdlPort>& pports = d.pnrTop.empty() ? d.ports : d.pnrPorts;
+  std::string extra;
+  for (const std::string& f : d.extraFiles) extra += " " + f;
   std::string pcf;  // mapped first: a module that does not fit the board fails before any tool runs
   if (opts.pnr && opts.board)
-    if (auto e = mapPorts(*opts.board, M, d.ports, &pcf); !e.empty()) return e;
+    if (auto e = mapPorts(*opts.board, P, pports, &pcf); !e.empty()) return e;
   std::string script = fmt::format(
       "read_verilog {0}.v\n"
       "synth_ice40 -top {0}_core\n"
@@ -369,31 +374,32 @@ std::string runDesign(const Design& d, const Options& opts, SelectorResult& out,
   }
 
   r.pnr = true;
+  r.top = P;
   bool scan = !opts.board;
   r.wrapper = scan ? "scan" : "direct";
-  if (auto e = writeText(d.dir + "/" + M + "_pnr.v", wrapperVerilog(M, d.ports, scan)); !e.empty()) return e;
+  if (auto e = writeText(d.dir + "/" + P + "_pnr.v", wrapperVerilog(P, pports, scan)); !e.empty()) return e;
   if (opts.board) {
-    r.pcf = M + ".pcf";
+    r.pcf = P + ".pcf";
     if (auto e = writeText(d.dir + "/" + r.pcf, pcf); !e.empty()) return e;
   }
   std::string pnrScript = fmt::format(
-      "read_verilog {0}.v {0}_pnr.v\n"
-      "synth_ice40 -top {0}_pnr -json {0}_pnr.json\n"
+      "read_verilog {0}.v{2} {1}_pnr.v\n"
+      "synth_ice40 -top {1}_pnr -json {1}_pnr.json\n"
       "tee -q -o ice40_pnr_stat.json stat -json\n",
-      M);
+      M, P, extra);
   if (auto e = runYosys(d.dir, "ice40_pnr.ys", pnrScript, "ice40_pnr.log", rep, record); !e.empty()) return e;
-  if (auto e = readStat(d.dir + "/ice40_pnr_stat.json", M + "_pnr", r.module); !e.empty()) return e;
+  if (auto e = readStat(d.dir + "/ice40_pnr_stat.json", P + "_pnr", r.module); !e.empty()) return e;
 
   std::vector<double> fmaxes;
   std::vector<std::string> ascs;
   for (int seed : opts.seeds) {
     std::string log = fmt::format("nextpnr_seed{}.log", seed), rpt = fmt::format("nextpnr_seed{}.json", seed);
     std::vector<std::string> argv{"nextpnr-ice40", "--" + opts.device, "--package", opts.package, "--json",
-                                  M + "_pnr.json", "--top", M + "_pnr", "--seed", std::to_string(seed), "--freq",
+                                  P + "_pnr.json", "--top", P + "_pnr", "--seed", std::to_string(seed), "--freq",
                                   fmt::format("{:g}", opts.freqMHz), "--timing-allow-fail", "--report", rpt};
     if (opts.board) {
-      argv.insert(argv.end(), {"--pcf", r.pcf, "--asc", fmt::format("{}_seed{}.asc", M, seed)});
-      ascs.push_back(fmt::format("{}_seed{}.asc", M, seed));
+      argv.insert(argv.end(), {"--pcf", r.pcf, "--asc", fmt::format("{}_seed{}.asc", P, seed)});
+      ascs.push_back(fmt::format("{}_seed{}.asc", P, seed));
     }
     std::error_code ec;
     fs::remove(d.dir + "/" + log, ec);
@@ -418,7 +424,7 @@ std::string runDesign(const Design& d, const Options& opts, SelectorResult& out,
     for (size_t i = 0; i < order.size(); ++i) order[i] = i;
     std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return fmaxes[a] < fmaxes[b]; });
     size_t mid = order[(order.size() - 1) / 2];
-    r.bitstream = M + ".bin";
+    r.bitstream = P + ".bin";
     std::vector<std::string> argv{"icepack", ascs[mid], r.bitstream};
     if (record) rep.commands.push_back(fmt::format("icepack {} {} > icepack.log 2>&1", ascs[mid], r.bitstream));
     std::error_code ec;
@@ -492,14 +498,15 @@ std::vector<Row> buildRows(const Report& r) {
   add("ice40.core.lutDepth", "LUT depth (SB_LUT4 on the longest path)", ice([](const Ice40Result& x) { return x.lutDepth; }));
   add("ice40.core.levels", "logic levels (ltp -noff, all cells)", ice([](const Ice40Result& x) { return x.levels; }));
   bool pnr = false;
-  std::string wrapper;
+  std::string wrapper, top = M;
   for (const auto& s : r.selectors)
     if (s.ice40 && s.ice40->pnr) {
       pnr = true;
       wrapper = s.ice40->wrapper;
+      if (!s.ice40->top.empty()) top = s.ice40->top;
     }
   if (!pnr) return rows;
-  heading(fmt::format("ice40 module {0} in its {1} wrapper: synth_ice40 -top {0}_pnr", M, wrapper));
+  heading(fmt::format("ice40 module {0} in its {1} wrapper: synth_ice40 -top {0}_pnr", top, wrapper));
   add("ice40.module.cells", "cells", ice([](const Ice40Result& x) { return x.module.total; }));
   add("ice40.module.lut4", "  SB_LUT4", ice([](const Ice40Result& x) { return x.module.count("SB_LUT4"); }));
   add("ice40.module.carry", "  SB_CARRY", ice([](const Ice40Result& x) { return x.module.count("SB_CARRY"); }));

@@ -38,6 +38,12 @@ struct Design {
   std::string dir;       // absolute
   std::string module;
   std::vector<HdlPort> ports;
+  // Place and route this module instead of <module> (the serial top of
+  // `--interface uart`, verilog_uart.h), with these ports, defined in these
+  // files of `dir` besides <module>.v; empty: <module> itself.
+  std::string pnrTop;
+  std::vector<HdlPort> pnrPorts;
+  std::vector<std::string> extraFiles;
 };
 
 struct Cells {
@@ -72,6 +78,7 @@ struct Ice40Result {
   PathEnds path;       // of that ltp path
   bool pnr = false;    // place and route was run
   std::string wrapper; // "direct" (board pins) or "scan"
+  std::string top;     // the module placed in the wrapper: <module>, or Design::pnrTop
   Cells module;        // synth_ice40 -top M_pnr: the module in its wrapper
   std::vector<PnrSeed> seeds;
   double fmaxMHz = 0;  // median over the seeds

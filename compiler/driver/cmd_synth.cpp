@@ -14,6 +14,7 @@
 #include "../synth.h"
 #include "commands.h"
 #include "emit_both.h"
+#include "interface_opt.h"
 
 namespace gapps::driver {
 
@@ -29,6 +30,7 @@ struct SynthCmdOptions {
   double freq = 12;
   bool noPnr = false;
   bool optimize = false;
+  InterfaceOptions iface;
 };
 
 int runSynth(const SynthCmdOptions& o) {
@@ -66,6 +68,11 @@ int runSynth(const SynthCmdOptions& o) {
     if (!b.device.empty()) opts.device = b.device;
     if (!b.package.empty()) opts.package = b.package;
     opts.board = b;
+  }
+  if (o.iface.uart() && (opts.target != Target::Ice40 || o.noPnr)) {
+    std::cerr << "gapps synth: --interface uart places and routes the serial top: it needs --target ice40 and "
+                 "place and route\n";
+    return 2;
   }
   if (!o.device.empty()) opts.device = o.device;
   if (!o.package.empty()) opts.package = o.package;
@@ -119,7 +126,19 @@ int runSynth(const SynthCmdOptions& o) {
       return 1;
     }
     rep.module = e.module;
-    Design d{e.selector, e.dir, e.module, e.ports};
+    Design d{e.selector, e.dir, e.module, e.ports, "", {}, {}};
+    if (o.iface.uart()) {
+      // The serial top is placed and routed (its four ports on the board's pins); the core is measured as usual.
+      UartEmitResult u;
+      if (!emitUartFor(*c->program, c->sources, o.iface, "synth", u)) return fail("the serial top could not be made");
+      if (std::string err = writeFilesAtomically({{e.dir + "/" + u.topModule + ".v", u.verilog},
+                                                  {e.dir + "/" + u.headerName, u.header}});
+          !err.empty())
+        return fail(err);
+      d.pnrTop = u.topModule;
+      d.pnrPorts = {{"clk", 1, true}, {"rx", 1, true}, {"tx", 1, false}, {"error", 1, false}};
+      d.extraFiles = {u.topModule + ".v"};
+    }
     SelectorResult sr;
     std::cerr << fmt::format("gapps synth: {} selector, target {}{}...\n", e.selector, o.target,
                              opts.target == Target::Ice40 && opts.pnr ? " (with place and route)" : "");
@@ -172,6 +191,7 @@ void registerSynth(CLI::App& app, int& exitCode) {
   sub->add_flag("-O,--optimize", o->optimize,
                 "synthesise the circuit of `gapps emit -O`: the pairs `gapps check` proves dead and the conjuncts "
                 "(prio guards) it proves implied dropped");
+  addInterfaceOptions(sub, o->iface);
   sub->callback([o, &exitCode] { exitCode = runSynth(*o); });
 }
 
