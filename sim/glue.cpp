@@ -96,6 +96,7 @@ using gapps::sim::PortInfo;
 
 const PortInfo kInputs[] = {
 )";
+  if (o.plant) g.replace(g.find("#include \"model.h\"\n"), 19, "#include \"model.h\"\n#include \"plant_harness.h\"\n");
   g += inputs;
   g += "};\nconst PortInfo kFields[] = {\n";
   g += fields;
@@ -106,7 +107,6 @@ const PortInfo kInputs[] = {
       "const gapps::sim::ModelInfo kInfo = {{\"{}\", \"{}\", \"{}\", \"{}\", {}, VM_TRACE != 0, {}, kInputs, {}, kFields, {}, "
       "kCondWires}};\n",
       names.module, o.selector, o.verilogHash, o.toolVersion, o.emitted ? "true" : "false", ni, nf, p.pairs.size());
-  if (o.plant) g += "#include \"plant_harness.h\"\n";
   g += R"(
 class Glue final : public gapps::sim::Model {
 public:

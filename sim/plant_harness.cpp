@@ -299,7 +299,7 @@ private:
   }
 
   std::string csv(const Plant&) const {
-    std::string s = "start,step,x,y,heading,pair";
+    std::string s = "start,step,pose_x,pose_y,pose_heading,pair";
     for (const InputDecl& d : p_.inputs()) s += "," + csvField(d.name);
     for (const FieldDecl& f : p_.fields()) s += "," + csvField(f.name);
     s += ",error\n";
@@ -308,10 +308,17 @@ private:
                        x.pair < 0 ? std::string() : std::to_string(x.pair));
       for (size_t i = 0; i < p_.inputs().size(); ++i) s += "," + (x.inputs.empty() ? "" : toString(x.inputs[i]));
       for (size_t f = 0; f < p_.fields().size(); ++f)
-        s += "," + (x.fields.empty() ? "" : csvField(ev_.format(f, x.fields[f])));
+        s += "," + (x.fields.empty() ? "" : csvField(fieldText(f, x.fields[f])));
       s += x.fields.empty() ? ",\n" : (x.error ? ",1\n" : ",0\n");
     }
     return s;
+  }
+
+  // A field's value for the CSV: a string field's text (unquoted), else the number.
+  std::string fieldText(size_t f, i128 v) const {
+    if (p_.fields()[f].type.kind != VType::Str) return ev_.format(f, v);
+    const auto& table = p_.stringTables[f];
+    return v >= 0 && static_cast<size_t>(v) < table.size() ? table[static_cast<size_t>(v)] : toString(v);
   }
 
   std::string svg(const Plant& plant, const std::vector<RunResult>& results) const {
