@@ -324,7 +324,7 @@ private:
   std::string svg(const Plant& plant, const std::vector<RunResult>& results) const {
     Scene sc = plant.scene();
     const double scale = 700.0 / std::max(1.0, std::max(sc.width, sc.height));
-    const double W = sc.width * scale, H = sc.height * scale, legendW = 360;
+    const double W = sc.width * scale, H = sc.height * scale, legendW = 640;
     auto X = [&](double x) { return fmt::format("{:.1f}", 10 + x * scale); };
     auto Y = [&](double y) { return fmt::format("{:.1f}", 40 + (sc.height - y) * scale); };
     std::string s = fmt::format(
@@ -350,16 +350,22 @@ private:
           "stroke-dasharray=\"4 3\"/>\n<text x=\"{}\" y=\"{}\" fill=\"#2ca02c\">target</text>\n",
           X(sc.target.x), Y(sc.target.y), sc.target.r * scale, X(sc.target.x + sc.target.r + 2), Y(sc.target.y));
     // Each step's segment in the color of the pair the circuit chose for it.
-    std::map<int, size_t> used;  // pair -> steps
+    // A dot where a step hardly moved (a turn in place), which would not show as a segment.
+    std::map<int, size_t> used;         // pair -> steps
+    std::map<int, const Sample*> firstOf;  // pair -> its first step, for the legend's example
+    std::string dots;
     for (size_t i = 1; i < samples_.size(); ++i) {
       const Sample &a = samples_[i - 1], &b = samples_[i];
       if (a.start != b.start) continue;
       const char* color = b.pair < 0 ? "#000" : kPalette[static_cast<size_t>(b.pair) % std::size(kPalette)];
-      ++used[b.pair];
+      if (used[b.pair]++ == 0) firstOf[b.pair] = &b;
       s += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-width=\"2.5\" "
                        "stroke-linecap=\"round\"/>\n",
                        X(a.pose.x), Y(a.pose.y), X(b.pose.x), Y(b.pose.y), color);
+      if (std::hypot(b.pose.x - a.pose.x, b.pose.y - a.pose.y) * scale < 1.5)
+        dots += fmt::format("<circle cx=\"{}\" cy=\"{}\" r=\"3.5\" fill=\"{}\"/>\n", X(a.pose.x), Y(a.pose.y), color);
     }
+    s += dots;
     for (const RunResult& rr : results) {
       for (const Sample& x : samples_) {
         if (x.start != rr.start || x.step != 0) continue;
@@ -381,7 +387,16 @@ private:
       const char* color = pair < 0 ? "#000" : kPalette[static_cast<size_t>(pair) % std::size(kPalette)];
       std::string label = pair < 0 ? "no pair (error)"
                                    : fmt::format("[{}] {}", pair, p_.pairs[static_cast<size_t>(pair)].origin.goal);
-      if (label.size() > 48) label = label.substr(0, 45) + "...";
+      if (label.size() > 40) label = label.substr(0, 37) + "...";
+      // What the pair did the first time it was chosen: its outputs then.
+      std::string example;
+      for (size_t f = 0; f < p_.fields().size(); ++f) {
+        std::string t = fieldText(f, firstOf.at(pair)->fields[f]);
+        if (p_.fields()[f].type.kind == VType::Str) t = "\"" + t + "\"";
+        example += fmt::format("{}{}={}", f ? " " : "", p_.fields()[f].name, t);
+      }
+      if (example.size() > 60) example = example.substr(0, 57) + "...";
+      label += ", e.g. " + example;
       s += fmt::format(
           "<line x1=\"{0:.0f}\" y1=\"{1:.0f}\" x2=\"{2:.0f}\" y2=\"{1:.0f}\" stroke=\"{3}\" stroke-width=\"4\"/>"
           "<text x=\"{4:.0f}\" y=\"{5:.0f}\">{6} ({7})</text>\n",
