@@ -8,10 +8,12 @@
 #include <iostream>
 
 #include "../../sim/testbench.h"
+#include "../../sim/testbench_uart.h"
 #include "../output.h"
 #include "../verilog.h"
 #include "../verilog_names.h"
 #include "commands.h"
+#include "interface_opt.h"
 
 namespace gapps::driver {
 
@@ -24,6 +26,7 @@ struct TestbenchCmdOptions {
   uint64_t vectors = 1000;
   uint64_t seed = 1;
   uint64_t resetEvery = 250;
+  InterfaceOptions iface;
 };
 
 int runTestbench(const TestbenchCmdOptions& o) {
@@ -42,6 +45,37 @@ int runTestbench(const TestbenchCmdOptions& o) {
     std::cerr << "gapps: " << diags.errorCount() << " error" << (diags.errorCount() == 1 ? "" : "s")
               << ", nothing written\n";
     return 1;
+  }
+  if (o.iface.uart()) {
+    // The serial top and its own bench (sim/testbench_uart.h), written with the design.
+    UartEmitResult u;
+    if (!emitUartFor(*c->program, c->sources, o.iface, "testbench", u)) return 1;
+    sim::UartTestbenchOptions uo;
+    uo.vectors = o.vectors;
+    uo.seed = o.seed;
+    uo.baud = o.iface.baud;
+    uo.clockHz = o.iface.clockHz;
+    uo.timeoutBits = o.iface.timeoutBits;
+    uo.toolVersion = kVersion;
+    sim::UartTestbench tb = sim::generateUartTestbench(*c->program, names, u, uo);
+    std::string dir = o.outDir.empty() ? "." : o.outDir;
+    std::string err = writeFilesAtomically({{dir + "/" + r.moduleName + ".v", r.verilog},
+                                            {dir + "/" + r.moduleName + ".json", r.manifest},
+                                            {dir + "/" + u.topModule + ".v", u.verilog},
+                                            {dir + "/" + u.headerName, u.header},
+                                            {dir + "/" + tb.tbFile, tb.tb},
+                                            {dir + "/" + tb.vectorFile, tb.hex}});
+    if (!err.empty()) {
+      std::cerr << "gapps testbench: " << err << "\n";
+      return 1;
+    }
+    std::cout << fmt::format("wrote {0}/{1}.v, {0}/{2}.v, {0}/{3}, {0}/{4} and {0}/{5} ({6} vectors over the serial "
+                             "line, {7} baud)\n",
+                             dir, r.moduleName, u.topModule, u.headerName, tb.tbFile, tb.vectorFile, o.vectors,
+                             o.iface.baud);
+    std::cout << fmt::format("run it with: cd {} && iverilog -g2005 -o {}.vvp {} {}.v {}.v && vvp -n {}.vvp\n", dir,
+                             tb.module, tb.tbFile, r.moduleName, u.topModule, tb.module);
+    return 0;
   }
   sim::TestbenchOptions to;
   to.vectors = o.vectors;
@@ -83,6 +117,7 @@ void registerTestbench(CLI::App& app, int& exitCode) {
   sub->add_option("--reset-every", o->resetEvery, "a reset cycle every R vectors; 0: only at the start (default 250)");
   sub->add_option("--selector", o->selector, "the design's selector: log (default) or linear")
       ->check(CLI::IsMember({"linear", "log"}));
+  addInterfaceOptions(sub, o->iface);
   sub->callback([o, &exitCode] { exitCode = runTestbench(*o); });
 }
 
