@@ -108,6 +108,11 @@ foreach(t rules corrupt random)
 endforeach()
 add_test(NAME cosim_testbench COMMAND ${CMAKE_SOURCE_DIR}/tests/cosim/testbench.sh $<TARGET_FILE:gapps>)
 set_tests_properties(cosim_rules cosim_corrupt cosim_random cosim_testbench PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+# Issue 15: the serial register interface driven bit by bit, and the closed loop with plants (sim/plants).
+foreach(t uart plant)
+  add_test(NAME cosim_${t} COMMAND ${CMAKE_SOURCE_DIR}/tests/cosim/${t}.sh $<TARGET_FILE:gapps> ${CMAKE_BINARY_DIR}/cosim-cache)
+  set_tests_properties(cosim_${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endforeach()
 # The Verilog backend: golden output of two examples; lint (3 tools x 2 selectors) of every example and generated programs.
 add_test(NAME verilog_golden COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/golden.sh $<TARGET_FILE:gapps>)
 add_test(NAME verilog_lint COMMAND ${CMAKE_SOURCE_DIR}/tests/verilog/lint.sh $<TARGET_FILE:gapps> $<TARGET_FILE:gapps-gen>)
