@@ -630,6 +630,7 @@ json toJson(const Report& r) {
         json seeds = json::array();
         for (const auto& sd : i.seeds) seeds.push_back({{"seed", sd.seed}, {"fmaxMHz", sd.fmaxMHz}});
         x["ice40"]["module"] = {{"wrapper", i.wrapper},
+                                {"top", i.top},
                                 {"cells", cellsJson(i.module)},
                                 {"lut4", i.module.count("SB_LUT4")},
                                 {"carry", i.module.count("SB_CARRY")},
