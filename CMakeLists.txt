@@ -124,6 +124,9 @@ endforeach()
 # Issue 15: the serial top of the demo robot placed and routed on the board, with its bitstream.
 add_test(NAME synth_uart COMMAND ${CMAKE_SOURCE_DIR}/tests/synth/uart.sh $<TARGET_FILE:gapps>)
 set_tests_properties(synth_uart PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# `make demo` end to end (scripts/demo.sh), into a temporary directory.
+add_test(NAME demo COMMAND ${CMAKE_SOURCE_DIR}/tests/demo/run.sh $<TARGET_FILE:gapps>)
+set_tests_properties(demo PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 if(GAPPS_FUZZ)
   add_executable(fuzz_compile ${CMAKE_SOURCE_DIR}/fuzz/fuzz_compile.cpp)
   target_link_libraries(fuzz_compile PRIVATE gapps_core)

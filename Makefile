@@ -32,7 +32,7 @@ test: build
 # nextpnr or Icarus building and running circuits (ASAN_SKIP) run once, in the
 # Release suite above: under ASan they would only re-check those tools, at
 # several times the cost.
-ASAN_SKIP ?= cosim_|synth_|verilog_lint|VerilogSim|hdl_selectors
+ASAN_SKIP ?= cosim_|synth_|verilog_lint|VerilogSim|hdl_selectors|^demo$$
 test-asan: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DGAPPS_SANITIZE=ON >/dev/null
 	cmake --build $(ASAN_BUILD) -j $(JOBS)
