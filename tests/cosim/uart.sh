@@ -2,8 +2,8 @@
 # The serial register interface (issue 15): `--interface uart` on emit,
 # cosim and testbench.
 #   1. emit: the top <module>_uart has exactly the ports clk, rx, tx, error;
-#      it lints clean (verilator -Wall, iverilog -Wall, yosys) for several
-#      programs (a string field, bools only, a 64-bit input); the host header
+#      it lints clean (verilator -Wall, iverilog -Wall, yosys) for every example
+#      in rules/ and two more (bools only, a 64-bit input); the host header
 #      compiles as C99 and C++ with -Wall -Wextra -Werror and its tables agree
 #      with the manifest's ports;
 #   2. cosim: Verilator drives the line bit by bit, random and corner inputs,
@@ -20,7 +20,7 @@
 source "$(dirname "$0")/lib.sh"
 gapps=$1
 cache=${2:-}
-for t in verilator iverilog vvp yosys gcc g++; do need "$t"; done
+for t in verilator iverilog vvp yosys gcc g++ python3; do need "$t"; done
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cacheopt=()
@@ -39,7 +39,7 @@ cat >"$tmp/bools.gapps" <<'G'
 (declare-action-vector (y bool))
 (top-goal (prio (if (and a b) (do y true)) (if a (do y false))))
 G
-for src in "$root/rules/diff_drive.gapps" "$root/rules/sequencing.gapps" "$tmp/wide.gapps" "$tmp/bools.gapps"; do
+for src in "$root"/rules/*.gapps "$tmp/wide.gapps" "$tmp/bools.gapps"; do
   name=$(basename "$src" .gapps)
   d="$tmp/emit-$name"
   if ! "$gapps" emit "$src" --interface uart -o "$d" >"$tmp/out" 2>&1; then
