@@ -93,11 +93,11 @@ UartTestbench generateUartTestbench(const Program& p, const VerilogNames& names,
         end
     endtask
     integer waited;
-    // Waits for n bytes (up to 10 bit times a byte and 40 more); ok = 1 when they came.
+    // Waits for n bytes (up to 11 bit times a byte, for the gaps between them, and 40 more); ok = 1 when they came.
     task wait_bytes(input integer n, output ok);
         begin
             waited = 0;
-            while (rxq_w - rxq_r < n && waited < (10 * n + 40) * CPB) begin
+            while (rxq_w - rxq_r < n && waited < (11 * n + 40) * CPB) begin
                 @(posedge clk);
                 waited = waited + 1;
             end

@@ -233,7 +233,8 @@ private:
       uint8_t k = static_cast<uint8_t>(std::min<size_t>(n, 255));
       line.send({kUartCmdRead, static_cast<uint8_t>(addr & 0xFF), static_cast<uint8_t>(addr >> 8), k});
       std::vector<uint8_t> got;
-      if (!line.receive(1u + k, 10L * (k + 4), got) || got[0] != kUartAck) return false;
+      // 10 bits a byte and the few clocks between bytes the transmitter takes: 11 bit times a byte.
+      if (!line.receive(1u + k, 11L * (k + 1) + 40, got) || got[0] != kUartAck) return false;
       out.insert(out.end(), got.begin() + 1, got.end());
       n -= k;
       addr = static_cast<uint16_t>(addr + k);
@@ -358,7 +359,8 @@ private:
     std::cout << fmt::format("cosim {} ({} selector, serial {} baud, {} clocks per bit): {} vectors, {} mismatches\n",
                              info_.top, info_.selector, o_.baud, cpb_, o_.vectors, mismatches_);
     std::cout << fmt::format(
-        "  every vector written with one 'U' frame and its outputs read back over the line, bit by bit; {} malformed "
+        "  every vector written with one commit ('U', or 'W' frames and 'C') and its outputs read back over the line, "
+        "bit by bit; {} malformed "
         "frames (unknown command, bad stop bit, short frame, break) ignored as documented; {} clock cycles, {} "
         "bytes from the circuit with a bad stop bit\n",
         malformedSent_, line.ticks(), line.badStops());

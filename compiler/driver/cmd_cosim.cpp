@@ -215,7 +215,9 @@ void registerCosim(CLI::App& app, int& exitCode) {
   CLI::Option* selOpt =
       sub->add_option("--selector", o->selector, "the selector(s) to emit and check: linear, log or both (default both)")
           ->check(CLI::IsMember({"linear", "log", "both"}));
-  sub->add_option("--vectors", o->vectors, "input vectors per selector: corners first, then random (default 100000)")
+  sub->add_option("--vectors", o->vectors,
+                  "input vectors per selector: corners first, then random (default 100000; with --interface uart "
+                  "1000)")
       ->check(CLI::Range(static_cast<uint64_t>(1), static_cast<uint64_t>(1) << 40));
   sub->add_option("--seed", o->seed, "seed of the random vectors (default 1)");
   sub->add_option("--vcd", o->vcd,
@@ -249,7 +251,9 @@ void registerCosim(CLI::App& app, int& exitCode) {
   sub->add_option("--trace", o->loop.trace, "--plant: write the trajectory as CSV to this file");
   sub->add_option("--svg", o->loop.svg, "--plant: write the trajectory as an SVG picture to this file");
   addInterfaceOptions(sub, o->iface);
-  sub->callback([o, selOpt, &exitCode] {
+  sub->callback([o, selOpt, sub, &exitCode] {
+    // Over the serial line a vector costs about 30 bytes of 10 bits: 1,000 by default, not 100,000.
+    if (o->iface.uart() && sub->count("--vectors") == 0) o->vectors = 1000;
     bool loopOnly = o->loop.plant.empty() && (!o->loop.trace.empty() || !o->loop.svg.empty() || o->loop.start >= 0);
     if (loopOnly) {
       std::cerr << "gapps cosim: --trace, --svg and --start go with --plant\n";

@@ -111,14 +111,19 @@ void registerTestbench(CLI::App& app, int& exitCode) {
       "testbench", "write the design and a self-checking Verilog test bench with golden vectors from the evaluator");
   addCommonOptions(sub, o->common);
   sub->add_option("-o,--out-dir", o->outDir, "directory for the design, the bench and the vectors (default out/)");
-  sub->add_option("--vectors", o->vectors, "input vectors: corners first, then random (default 1000)")
+  sub->add_option("--vectors", o->vectors,
+                  "input vectors: corners first, then random (default 1000; with --interface uart 100)")
       ->check(CLI::Range(static_cast<uint64_t>(1), static_cast<uint64_t>(100000000)));
   sub->add_option("--seed", o->seed, "seed of the random vectors (default 1)");
   sub->add_option("--reset-every", o->resetEvery, "a reset cycle every R vectors; 0: only at the start (default 250)");
   sub->add_option("--selector", o->selector, "the design's selector: log (default) or linear")
       ->check(CLI::IsMember({"linear", "log"}));
   addInterfaceOptions(sub, o->iface);
-  sub->callback([o, &exitCode] { exitCode = runTestbench(*o); });
+  sub->callback([o, sub, &exitCode] {
+    // Over the serial line a vector is about 30 bytes of 10 bits in the simulator: 100 by default.
+    if (o->iface.uart() && sub->count("--vectors") == 0) o->vectors = 100;
+    exitCode = runTestbench(*o);
+  });
 }
 
 }  // namespace gapps::driver

@@ -19,17 +19,19 @@ std::string hdlDirectory() {
 }
 
 void addInterfaceOptions(CLI::App* sub, InterfaceOptions& o) {
-  sub->add_option("--interface", o.kind,
+  CLI::Option* kind = sub->add_option("--interface", o.kind,
                   "none (the circuit's own ports) or uart: also the top <module>_uart with only clk, rx, tx and "
                   "error, the inputs and outputs as registers over 8N1 serial frames (README: the serial register "
                   "interface), and the host header <module>_regs.h")
       ->check(CLI::IsMember({"none", "uart"}));
-  sub->add_option("--baud", o.baud, "uart: the baud rate (default 115200)")->check(CLI::Range(300L, 10000000L));
+  sub->add_option("--baud", o.baud, "uart: the baud rate (default 115200)")->check(CLI::Range(300L, 10000000L))->needs(kind);
   sub->add_option("--clock-hz", o.clockHz, "uart: the clock frequency in Hz (default 12000000, the board's)")
-      ->check(CLI::Range(1000L, 1000000000L));
+      ->check(CLI::Range(1000L, 1000000000L))
+      ->needs(kind);
   sub->add_option("--uart-timeout", o.timeoutBits,
                   "uart: idle bit times after which a partial frame is dropped (default 256)")
-      ->check(CLI::Range(12, 1000000));
+      ->check(CLI::Range(12, 1000000))
+      ->needs(kind);
 }
 
 bool emitUartFor(const Program& p, const SourceManager& sm, const InterfaceOptions& o, const std::string& command,

@@ -9,7 +9,8 @@
 #   2. cosim: Verilator drives the line bit by bit, random and corner inputs,
 #      malformed frames in between (unknown command, bad stop bit, short frame,
 #      break), outputs compared with the evaluator: at 115200 baud (the board's
-#      rate) and at 1 Mbaud for more vectors, for two programs;
+#      rate) and at 1 Mbaud for more vectors, for four programs (one with more
+#      than 255 input bytes: 'W' frames and a 'C');
 #   3. the test can fail: a planted fault in a copy of hdl/ (GAPPS_HDL_DIR) in
 #      the transmitter (a data bit flipped) and in the receiver (the stop bit
 #      not checked, so a frame with a bad stop bit is taken) must each be caught;
@@ -118,6 +119,15 @@ run_uart seq 0 "$root/rules/sequencing.gapps" --vectors 400 --baud 1000000
 expect_clean "$tmp/seq.log" 400 1
 run_uart wide 0 "$tmp/wide.gapps" --vectors 300 --baud 1000000
 expect_clean "$tmp/wide.log" 300 1
+# More than 255 input bytes: 'W' frames and a 'C' instead of one 'U' (33 inputs of 64 bits).
+{
+  echo "(module many)"
+  printf '(declare-inputs'; for i in $(seq 0 32); do printf ' (i%d (int 64))' "$i"; done; echo ')'
+  echo "(declare-action-vector (y (int 64)))"
+  echo "(top-goal (if (< i0 i32) (do y (bitand i1 i31)) (do y (bitxor i0 i32))))"
+} >"$tmp/many.gapps"
+run_uart many 0 "$tmp/many.gapps" --vectors 60 --baud 1000000
+expect_clean "$tmp/many.log" 60 1
 
 # 3. planted faults in a copy of hdl/
 mkdir -p "$tmp/hdl-tx" "$tmp/hdl-rx"
