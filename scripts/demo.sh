@@ -22,7 +22,7 @@ json() { python3 -c "import json,sys; r=json.load(open(sys.argv[1])); print($2)"
 
 step "reduce: the goals and rules of $src, compiled to condition-action pairs"
 "$gapps" reduce "$src" >"$out/reduce.txt"
-echo "$(tail -1 "$out/reduce.txt") in selector order: the circuit takes the first pair whose condition is true (listing: $out/reduce.txt)"
+echo "$(tail -1 "$out/reduce.txt" | awk '{print $1}') condition-action pairs; the circuit takes the first whose condition is true (listing: $out/reduce.txt)"
 
 step "check: can the circuit ever find no applicable pair (Z3 on the exact bit-vector conditions)?"
 "$gapps" check "$src" >"$out/check.txt" 2>&1 || true
@@ -30,7 +30,7 @@ grep -E '^(complete|incomplete)' "$out/check.txt" | head -1
 grep -q '^complete' "$out/check.txt" && echo "so the 'error' LED can never light (details: $out/check.txt)"
 
 step "eval: the reference evaluator on the situations listed in the program's header"
-run() { printf '  %-48s ' "${*:-(nothing else)}"; "$gapps" eval "$src" range-front=500 range-left=500 range-right=500 target-bearing=90 target-dist=300 "$@" | tr '\n' ' '; echo; }
+run() { printf '  %-48s ' "${*:-(nothing else)}"; "$gapps" eval "$src" range-front=500 range-left=500 range-right=500 target-bearing=90 target-dist=300 "$@" | tr '\n' ' ' | sed 's/ $//'; echo; }
 run
 run heading=80
 run heading=80 range-left=40
