@@ -96,6 +96,7 @@ using gapps::sim::PortInfo;
 
 const PortInfo kInputs[] = {
 )";
+  if (o.plant) g.replace(g.find("#include \"model.h\"\n"), 19, "#include \"model.h\"\n#include \"plant_harness.h\"\n");
   g += inputs;
   g += "};\nconst PortInfo kFields[] = {\n";
   g += fields;
@@ -193,8 +194,9 @@ std::unique_ptr<gapps::sim::Model> makeModel() { return std::make_unique<Glue>()
 
 }  // namespace
 
-int main(int argc, char** argv) { return gapps::sim::harnessMain(argc, argv, kInfo, makeModel); }
-)";
+int main(int argc, char** argv) { return gapps::sim::)";
+  g += o.plant ? "plantHarnessMain(argc, argv, kInfo, makeModel, gapps::sim::makePlant); }\n"
+               : "harnessMain(argc, argv, kInfo, makeModel); }\n";
   return s;
 }
 

@@ -5,7 +5,7 @@ find_package(GTest REQUIRED)
 add_executable(gapps_tests
   unit/reduce_test.cpp unit/rex_test.cpp unit/diagnostics_test.cpp unit/property_test.cpp unit/eval_fast_test.cpp
   unit/check_test.cpp unit/verilog_test.cpp unit/sim_test.cpp unit/synth_test.cpp unit/output_test.cpp
-  unit/fuzz_regressions_test.cpp)
+  unit/fuzz_regressions_test.cpp unit/uart_test.cpp)
 gapps_target_warnings(gapps_tests)
 target_link_libraries(gapps_tests PRIVATE gapps_pipeline gapps_analysis gapps_verilog gapps_eda gapps_sim gapps_gen
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
@@ -27,6 +27,11 @@ foreach(t rules corrupt random)
 endforeach()
 add_test(NAME cosim_testbench COMMAND ${T}/cosim/testbench.sh ${GAPPS})
 set_tests_properties(cosim_rules cosim_corrupt cosim_random cosim_testbench PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+# The serial register interface driven bit by bit, and the closed loop with plants (sim/plants).
+foreach(t uart plant)
+  add_test(NAME cosim_${t} COMMAND ${T}/cosim/${t}.sh ${GAPPS} ${CACHE_DIR})
+  set_tests_properties(cosim_${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+endforeach()
 # The Verilog backend: golden output of two examples; lint (3 tools x 2 selectors) of every example and generated programs.
 add_test(NAME verilog_golden COMMAND ${T}/verilog/golden.sh ${GAPPS})
 # Names a user may choose that are Verilog keywords or look like the compiler's own wires.
@@ -38,3 +43,9 @@ foreach(t synth equiv)
   add_test(NAME synth_${t} COMMAND ${T}/synth/${t}.sh ${GAPPS})
   set_tests_properties(synth_${t} PROPERTIES TIMEOUT 600)
 endforeach()
+# The serial top of the demo robot placed and routed on the board, with its bitstream.
+add_test(NAME synth_uart COMMAND ${T}/synth/uart.sh ${GAPPS})
+set_tests_properties(synth_uart PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# `make demo` end to end (scripts/demo.sh), into a temporary directory.
+add_test(NAME demo COMMAND ${T}/demo/run.sh ${GAPPS})
+set_tests_properties(demo PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)

@@ -2,7 +2,7 @@
 add_executable(gapps
   main.cpp common.cpp
   cmd_reduce.cpp cmd_eval.cpp cmd_check.cpp cmd_emit.cpp cmd_testbench.cpp cmd_cosim.cpp cmd_synth.cpp cmd_equiv.cpp
-  cosim_model.cpp emit_both.cpp jemalloc_conf.cpp)
+  interface_opt.cpp cosim_model.cpp cosim_loop.cpp emit_both.cpp jemalloc_conf.cpp)
 gapps_target_warnings(gapps)
 target_link_libraries(gapps PRIVATE gapps_pipeline gapps_analysis gapps_verilog gapps_eda gapps_sim
   CLI11::CLI11 nlohmann_json::nlohmann_json)

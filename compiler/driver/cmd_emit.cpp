@@ -8,6 +8,7 @@
 #include "support/output.h"
 #include "verilog/verilog.h"
 #include "driver/commands.h"
+#include "driver/interface_opt.h"
 
 namespace gapps::driver {
 
@@ -18,6 +19,7 @@ struct EmitCmdOptions {
   std::string outDir = "out";
   std::string selector = "log";
   bool optimize = false;
+  InterfaceOptions iface;
 };
 
 }  // namespace
@@ -34,6 +36,7 @@ void registerEmit(CLI::App& app, int& exitCode) {
       ->check(CLI::IsMember({"linear", "log"}));
   sub->add_flag("-O,--optimize", o->optimize,
                 "drop the pairs `gapps check` proves dead and the conjuncts (prio guards) it proves implied");
+  addInterfaceOptions(sub, o->iface);
   sub->callback([o, &exitCode] {
     CompiledProgram c = compileOrReport(o->common, o->optimize);
     if (!c.ok()) {
@@ -54,7 +57,17 @@ void registerEmit(CLI::App& app, int& exitCode) {
     }
     std::string dir = o->outDir.empty() ? "." : o->outDir;
     std::string v = dir + "/" + r.moduleName + ".v", j = dir + "/" + r.moduleName + ".json";
-    std::string err = writeFilesAtomically({{v, r.verilog}, {j, r.manifest}});
+    std::vector<OutputFile> files = {{v, r.verilog}, {j, r.manifest}};
+    UartEmitResult u;  // --interface uart: the serial top and the host header, written with the rest
+    if (o->iface.uart()) {
+      if (!emitUartFor(c.design(), c.sources(), o->iface, "emit", u)) {
+        exitCode = 1;
+        return;
+      }
+      files.push_back({dir + "/" + u.topModule + ".v", u.verilog});
+      files.push_back({dir + "/" + u.headerName, u.header});
+    }
+    std::string err = writeFilesAtomically(files);
     if (!err.empty()) {
       std::cerr << "gapps emit: " << err << "\n";
       exitCode = 1;
@@ -62,6 +75,11 @@ void registerEmit(CLI::App& app, int& exitCode) {
     }
     std::cout << fmt::format("wrote {} and {} ({} pairs, {} selector)\n", v, j, c.design().pairs.size(),
                              o->selector);
+    if (o->iface.uart())
+      std::cout << fmt::format("wrote {}/{}.v (top {}: ports clk, rx, tx, error; {} baud) and {}/{} ({} input and {} "
+                               "output registers)\n",
+                               dir, u.topModule, u.topModule, o->iface.baud, dir, u.headerName, u.map.inputs.size(),
+                               u.map.outputs.size());
     exitCode = 0;
   });
 }

@@ -4,10 +4,15 @@
 #pragma once
 
 #include <string>
+#include <utility>
 
 namespace gapps {
 
 struct HdlPort {
+  HdlPort() = default;
+  HdlPort(std::string n, int w, bool input, bool sgn = false, std::string source = "")
+      : name(std::move(n)), width(w), isInput(input), isSigned(sgn), sourceName(std::move(source)) {}
+
   std::string name;         // the Verilog name (VerilogNames)
   int width = 1;
   bool isInput = true;
