@@ -69,6 +69,17 @@ if(NOT GAPPS_SANITIZE AND NOT GAPPS_FUZZ)
   target_link_libraries(gapps_reduce_bench PRIVATE ${JEMALLOC_LIB})
 endif()
 
+# `cmake --install build --prefix P`: the tool and what `gapps cosim`, `testbench`
+# and `synth` read at run time, in the layout sim/data_dir.h looks for beside the
+# executable (P/bin/gapps -> P/lib, P/share/gapps). The harness library holds the
+# compiler statically, so it and gapps are all that is installed of the build; the
+# model build compiles against sim/model.h alone (with Verilator's headers).
+install(TARGETS gapps RUNTIME DESTINATION bin)
+install(TARGETS gapps_harness LIBRARY DESTINATION lib)
+install(FILES sim/model.h DESTINATION share/gapps/sim)
+install(DIRECTORY hdl/ DESTINATION share/gapps/hdl)
+install(DIRECTORY constraints/ DESTINATION share/gapps/constraints)
+
 include(CTest)  # BUILD_TESTING: GoogleTest is needed only for the tests
 if(BUILD_TESTING)
   add_subdirectory(tests)

@@ -31,8 +31,9 @@ test: build
 # test of the compiler's own code. The tests whose work is Verilator, yosys,
 # nextpnr or Icarus building and running circuits (ASAN_SKIP) run once, in the
 # Release suite above: under ASan they would only re-check those tools, at
-# several times the cost.
-ASAN_SKIP ?= cosim_|synth_|verilog_lint|verilog_names|VerilogSim|hdl_selectors
+# several times the cost. `install` is a Release build and install of the tool
+# (tests/install/run.sh): nothing of it runs under the sanitizers.
+ASAN_SKIP ?= cosim_|synth_|verilog_lint|verilog_names|VerilogSim|hdl_selectors|^install$$
 test-asan: deps
 	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DGAPPS_SANITIZE=ON -DGAPPS_WERROR=ON >/dev/null
 	cmake --build $(ASAN_BUILD) -j $(JOBS)

@@ -29,13 +29,14 @@
 // come twice at the start (the state before the first reset is not checked)
 // and then once every R vectors (default 1,000).
 //
-// The vectors and the evaluator's results are computed in batches, by T - 1
-// worker threads and the main thread (--threads, default 1); the main thread
-// alone clocks the model and compares, in order, so the output does not depend
-// on T. Since the evaluator computes only the conditions up to the first true
-// pair and that pair's action (eval.h), it is no longer the slower side
-// (bench/results/cosim.md); on two shared cores a second thread made the loop
-// slower there (handing batches over costs about what it saves).
+// The vectors and the evaluator's results are computed a batch at a time, then
+// the model is clocked through the batch and compared, in order, all on one
+// thread. Since the evaluator computes only the conditions up to the first true
+// pair and that pair's action (eval.h), it is not the slower side
+// (bench/results/cosim.md), so a second thread for it would not pay: on two
+// shared cores it made the loop slower (handing batches over costs about what it
+// saves). --threads is still accepted, so that existing command lines run, and
+// has no effect.
 //
 // `--only model` and `--only evaluator` run one side of the same loop alone, for
 // the benchmark (bench/cosim.bench.sh): the vectors are generated in all three
@@ -45,12 +46,8 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <functional>
 #include <iostream>
-#include <mutex>
-#include <thread>
 
 #include "pipeline/compile.h"
 #include "ir/eval.h"
@@ -81,104 +78,20 @@ struct Options {
   uint64_t resetEvery = 1000;
   std::string only;
   bool noProgress = false;
-  int threads = 1;
+  int threads = 1;  // accepted, without effect (see the banner)
 };
 
 // The outputs of one cycle as raw bits: fields, then error.
 using Outputs = std::vector<uint64_t>;
 
-// Vectors per batch: large enough that handing a batch between threads costs
-// nothing next to evaluating it, small enough that a short run still spreads.
+// Vectors per batch: the evaluator fills a batch, then the model runs through
+// it; a batch bounds the memory and sets how often progress is looked at.
 constexpr uint64_t kBatch = 1024;
 
 struct Batch {
   uint64_t first = 0, count = 0;
   std::vector<i128> inputs;  // count x inputs
   Outputs exp;               // count x (fields + 1): the evaluator's outputs as raw bits
-};
-
-// Batches of vectors computed ahead of the thread that consumes them, in a ring
-// of slots. Batch c may be filled once batch c - slots has been released, so
-// the memory stays bounded; the consumer (acquire) fills batches itself while
-// it waits, so with one thread everything happens inline and with T threads
-// the T - 1 workers and the consumer share the evaluator's work. Each thread
-// has its own Evaluator (its node values are its own; the Program is only read).
-class BatchPool {
-public:
-  using Fill = std::function<void(uint64_t, Batch&, Evaluator&)>;
-
-  BatchPool(const Program& p, int threads, uint64_t batches, Fill fill)
-      : batches_(batches), fill_(std::move(fill)), slots_(static_cast<size_t>(2 * std::max(threads, 1))),
-        ev_(p) {
-    for (int t = 1; t < threads; ++t)
-      workers_.emplace_back([this, &p] {
-        Evaluator ev(p);
-        std::unique_lock<std::mutex> lock(m_);
-        for (;;) {
-          cv_.wait(lock, [this] { return stop_ || claimable(); });
-          if (stop_ || next_ >= batches_) return;
-          fillOne(lock, ev);
-        }
-      });
-  }
-
-  ~BatchPool() {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    for (auto& w : workers_) w.join();
-  }
-
-  const Batch& acquire(uint64_t b) {
-    std::unique_lock<std::mutex> lock(m_);
-    for (;;) {
-      Slot& s = slots_[b % slots_.size()];
-      if (s.ready == b) return s.batch;
-      if (claimable())
-        fillOne(lock, ev_);
-      else
-        cv_.wait(lock);
-    }
-  }
-
-  void release(uint64_t b) {
-    {
-      std::lock_guard<std::mutex> lock(m_);
-      released_ = b + 1;
-    }
-    cv_.notify_all();
-  }
-
-private:
-  struct Slot {
-    Batch batch;
-    uint64_t ready = ~uint64_t{0};  // the batch the slot holds, once filled
-  };
-
-  bool claimable() const { return next_ < batches_ && next_ < released_ + slots_.size(); }
-
-  // Claims the next batch and fills it with the lock released.
-  void fillOne(std::unique_lock<std::mutex>& lock, Evaluator& ev) {
-    uint64_t c = next_++;
-    Slot& s = slots_[c % slots_.size()];
-    lock.unlock();
-    fill_(c, s.batch, ev);
-    lock.lock();
-    s.ready = c;
-    cv_.notify_all();
-  }
-
-  const uint64_t batches_;
-  Fill fill_;
-  std::vector<Slot> slots_;
-  Evaluator ev_;  // the consumer's
-  std::mutex m_;
-  std::condition_variable cv_;
-  uint64_t next_ = 0, released_ = 0;
-  bool stop_ = false;
-  std::vector<std::thread> workers_;
 };
 
 class Harness {
@@ -217,11 +130,12 @@ public:
     uint64_t done = 0, cycle = 0, resets = 0, checksum = 0;
     const uint64_t startResets = 2;
 
-    // Vectors and their expected outputs are computed a batch at a time, by
-    // the worker threads and by this one (BatchPool); this thread alone drives
-    // the model and compares, in vector order, so the run is the same whatever
-    // the thread count.
-    auto fill = [&](uint64_t b, Batch& bt, Evaluator& ev) {
+    // Vectors and their expected outputs are computed a batch at a time (by an
+    // Evaluator of their own: ev_ serves the mismatch reports), then the model
+    // is driven through the batch and compared, in vector order.
+    Evaluator ev(p_);
+    Batch bt;
+    auto fill = [&](uint64_t b) {
       bt.first = b * kBatch;
       bt.count = std::min<uint64_t>(kBatch, o_.vectors - bt.first);
       bt.inputs.resize(bt.count * ni);
@@ -239,7 +153,6 @@ public:
       }
     };
     const uint64_t batches = (o_.vectors + kBatch - 1) / kBatch;
-    BatchPool pool(p_, o_.threads, batches, fill);
 
     auto t0 = Clock::now(), lastReport = t0;
     bool reported = false;
@@ -280,7 +193,7 @@ public:
     };
 
     for (uint64_t b = 0; b < batches; ++b) {
-      const Batch& bt = pool.acquire(b);
+      fill(b);
       for (uint64_t j = 0; j < bt.count; ++j) {
         while (cycle < startResets || (o_.resetEvery && done > 0 && done % o_.resetEvery == 0 && lastResetAt_ != done)) {
           if (cycle >= startResets) lastResetAt_ = done;
@@ -296,7 +209,6 @@ public:
         step(false);
         ++done;
       }
-      pool.release(b);
       if (!o_.noProgress) {
         auto now = Clock::now();
         if (now - lastReport >= std::chrono::seconds(2)) {
@@ -310,17 +222,16 @@ public:
     if (reported && isatty(2)) std::cerr << "\n";
     m.closeTrace();
     double rate = secs > 0 ? static_cast<double>(done) / secs : 0;
-    std::string threads = o_.threads > 1 ? fmt::format(", {} threads", o_.threads) : "";
     if (!useModel || !useEval) {
-      std::cout << fmt::format("{} alone: {} vectors in {:.3f} s, {:.0f} vectors/s{} (checksum {:x})\n",
-                               useModel ? "model" : "evaluator", done, secs, rate, threads, checksum);
+      std::cout << fmt::format("{} alone: {} vectors in {:.3f} s, {:.0f} vectors/s (checksum {:x})\n",
+                               useModel ? "model" : "evaluator", done, secs, rate, checksum);
       return 0;
     }
     std::cout << fmt::format("{}: {} vectors, {} mismatches\n", label_, done, mismatches_);
     std::cout << fmt::format(
         "  {}; {} reset cycles; every output and error checked before and after each clock edge; {:.3f} s, "
-        "{:.0f} vectors/s{}\n",
-        src.describe(), resets, secs, rate, threads);
+        "{:.0f} vectors/s\n",
+        src.describe(), resets, secs, rate);
     if (mismatches_ > static_cast<uint64_t>(o_.show) && o_.show > 0)
       std::cout << fmt::format("  (the first {} mismatches are shown)\n", o_.show);
     return mismatches_ ? 1 : 0;
@@ -557,7 +468,7 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
   app.add_option("--only", o.only, "run one side alone and report its speed: model or evaluator")
       ->check(CLI::IsMember({"model", "evaluator"}));
   app.add_flag("--no-progress", o.noProgress, "no progress lines on stderr");
-  app.add_option("--threads", o.threads, "threads computing vectors and expected values (default 1)")
+  app.add_option("--threads", o.threads, "accepted for older command lines; no effect: one thread does the work")
       ->check(CLI::Range(1, 64));
   if (auto rc = parseCommandLine(app, argc, argv)) return *rc;
   CompileOptions co;

@@ -1,11 +1,12 @@
 # The test suite (`make test`; BUILD_TESTING): unit tests with GoogleTest, then the
 # end-to-end scripts. A script whose tool (Verilator, Icarus, yosys, nextpnr) is
-# missing exits 77 and says which: ctest reports it skipped.
+# missing exits 77 and says which (`need`, tests/lib/tools.sh): every test that
+# needs a tool has SKIP_RETURN_CODE 77, so ctest reports it skipped.
 find_package(GTest REQUIRED)
 add_executable(gapps_tests
   unit/reduce_test.cpp unit/rex_test.cpp unit/diagnostics_test.cpp unit/property_test.cpp unit/eval_fast_test.cpp
   unit/check_test.cpp unit/verilog_test.cpp unit/sim_test.cpp unit/synth_test.cpp unit/output_test.cpp
-  unit/fuzz_regressions_test.cpp)
+  unit/fuzz_regressions_test.cpp unit/run_test.cpp)
 gapps_target_warnings(gapps_tests)
 target_link_libraries(gapps_tests PRIVATE gapps_pipeline gapps_analysis gapps_verilog gapps_eda gapps_sim gapps_gen
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
@@ -17,6 +18,7 @@ set(T ${CMAKE_CURRENT_SOURCE_DIR})
 set(GAPPS $<TARGET_FILE:gapps>)
 set(CACHE_DIR ${PROJECT_BINARY_DIR}/cosim-cache)
 add_test(NAME hdl_selectors COMMAND ${T}/hdl/check_selectors.sh)
+set_tests_properties(hdl_selectors PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME golden COMMAND ${T}/golden/run.sh ${GAPPS})
 add_test(NAME cli COMMAND ${T}/cli/run.sh ${GAPPS})
 add_test(NAME check_cli COMMAND ${T}/check/run.sh ${GAPPS})
@@ -33,8 +35,14 @@ add_test(NAME verilog_golden COMMAND ${T}/verilog/golden.sh ${GAPPS})
 add_test(NAME verilog_names COMMAND ${T}/verilog/names.sh ${GAPPS} ${CACHE_DIR})
 set_tests_properties(verilog_names PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 add_test(NAME verilog_lint COMMAND ${T}/verilog/lint.sh ${GAPPS} $<TARGET_FILE:gapps-gen>)
+set_tests_properties(verilog_lint PROPERTIES SKIP_RETURN_CODE 77)
 # Synthesis and formal equivalence with yosys/nextpnr (tests/synth): about a minute each.
 foreach(t synth equiv)
   add_test(NAME synth_${t} COMMAND ${T}/synth/${t}.sh ${GAPPS})
-  set_tests_properties(synth_${t} PROPERTIES TIMEOUT 600)
+  set_tests_properties(synth_${t} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endforeach()
+# The installed tool on its own (tests/install/run.sh): a copy of the sources built
+# and installed to a temporary prefix, then `P/bin/gapps cosim` with the copy gone.
+# A full Release build of gapps: the slowest test, skipped by the ASan run (Makefile).
+add_test(NAME install COMMAND ${T}/install/run.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(install PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)

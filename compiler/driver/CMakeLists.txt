@@ -2,19 +2,16 @@
 add_executable(gapps
   main.cpp common.cpp
   cmd_reduce.cpp cmd_eval.cpp cmd_check.cpp cmd_emit.cpp cmd_testbench.cpp cmd_cosim.cpp cmd_synth.cpp cmd_equiv.cpp
-  cosim_model.cpp emit_both.cpp jemalloc_conf.cpp)
+  emit_both.cpp jemalloc_conf.cpp)
 gapps_target_warnings(gapps)
+# build/gapps, where the Makefile, the scripts and the README expect it.
+set_target_properties(gapps PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(gapps PRIVATE gapps_pipeline gapps_analysis gapps_verilog gapps_eda gapps_sim
   CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_compile_definitions(gapps PRIVATE GAPPS_VERSION="${PROJECT_VERSION}" GAPPS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-# What `gapps cosim` links a model with (cosim_model.cpp): this build's harness.
+target_compile_definitions(gapps PRIVATE GAPPS_VERSION="${PROJECT_VERSION}")
+# `gapps cosim` links every model with the harness library (sim/model_cache.cpp),
+# so building gapps builds it.
 add_dependencies(gapps gapps_harness)
-set(GAPPS_SIM_SANITIZE "")
-if(GAPPS_SANITIZE OR GAPPS_FUZZ)
-  set(GAPPS_SIM_SANITIZE "-fsanitize=address,undefined")
-endif()
-target_compile_definitions(gapps PRIVATE GAPPS_HARNESS_LIB="$<TARGET_FILE:gapps_harness>"
-  GAPPS_SIM_LINK_EXTRA="${GAPPS_SIM_SANITIZE}" GAPPS_SIM_CXX="${CMAKE_CXX_COMPILER}")
 if(NOT GAPPS_SANITIZE AND NOT GAPPS_FUZZ)
   target_link_libraries(gapps PRIVATE ${JEMALLOC_LIB})
 endif()

@@ -2,7 +2,7 @@
 // co-simulation of the emitted Verilog against the reference evaluator.
 //
 // For each selector: emit the Verilog, find or build the Verilator model with
-// the harness (cosim_model.h), and run it; the harness (sim/harness.cpp) prints
+// the harness (sim/model_cache.h), and run it; the harness (sim/harness.cpp) prints
 // `N vectors, M mismatches` and the first mismatches in full. `--verilog F.v`
 // co-simulates a given file instead of the emitted one (a hand-edited or
 // corrupted design; its ports must be the program's). `-O` co-simulates the
@@ -12,11 +12,7 @@
 // run had no mismatch, 1 on a mismatch, a compile error or a failed build, 2 on
 // bad usage.
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
 
-#include <cerrno>
-#include <cstring>
 #include <iostream>
 
 #include "sim/glue.h"
@@ -26,9 +22,7 @@
 #include "verilog/verilog.h"
 #include "verilog/verilog_names.h"
 #include "driver/commands.h"
-#include "driver/cosim_model.h"
-
-extern char** environ;
+#include "sim/model_cache.h"
 
 namespace gapps::driver {
 
@@ -51,23 +45,18 @@ struct CosimOptions {
   std::string only;
 };
 
-// Runs the harness with this process's stdout and stderr; its exit status.
+// Runs the harness with this process's stdin, stdout and stderr; its exit status.
 int runHarness(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid;
-  int e = posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ);
-  if (e != 0) {
-    std::cerr << fmt::format("gapps cosim: cannot run '{}': {}\n", argv[0], std::strerror(e));
+  eda::RunResult r = eda::run(argv, eda::RunOptions{});
+  if (!r.started) {
+    std::cerr << "gapps cosim: " << r.error << "\n";
     return 1;
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  if (r.signal != 0) {
+    std::cerr << fmt::format("gapps cosim: the harness was killed by signal {}\n", r.signal);
+    return 1;
   }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  std::cerr << fmt::format("gapps cosim: the harness was killed by signal {}\n", WTERMSIG(status));
-  return 1;
+  return r.exitCode;
 }
 
 // wave.vcd -> wave.log.vcd when both selectors run.
@@ -152,7 +141,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     go.toolVersion = kVersion;
     sim::ModelSources src = sim::generateModelSources(design, names, go);
 
-    ModelRequest req;
+    sim::ModelRequest req;
     req.module = names.module;
     req.label = sel == "given" ? o.verilog : sel + " selector";
     req.verilog = verilog;
@@ -166,7 +155,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     req.jobs = o.jobs;
     req.cacheDir = o.cacheDir;
     std::string err;
-    std::string harness = ensureModel(req, &err);
+    std::string harness = sim::ensureModel(req, &err);
     if (harness.empty()) {
       std::cerr << "gapps cosim: error: " << err << "\n";
       return 1;

@@ -1,7 +1,9 @@
-// Subprocesses for the EDA tools: see eda.h.
+// The subprocess runner and the small file helpers of the EDA drivers: see eda.h.
 //
 // fork + execvp rather than posix_spawn: the child has to chdir and redirect
-// before exec, and gapps is single-threaded, so fork is safe here. The child
+// before exec (posix_spawn_file_actions_addchdir_np is a glibc 2.29 extension),
+// and between fork and exec the child makes only async-signal-safe calls, so
+// fork is safe even if a library started a thread. The child
 // reports an exec failure to the parent through a close-on-exec pipe (the
 // classic self-pipe trick): the pipe reads EOF when exec succeeded, and the
 // child's errno when it did not.
@@ -26,24 +28,33 @@ namespace gapps::eda {
 
 namespace fs = std::filesystem;
 
-RunResult run(const std::vector<std::string>& argv, const std::string& cwd, const std::string& logPath) {
+RunResult run(const std::vector<std::string>& argv, const RunOptions& o) {
   RunResult r;
   if (argv.empty()) {
     r.error = "empty command";
     return r;
   }
-  std::string log = fs::path(logPath).is_absolute() || cwd.empty() ? logPath : (fs::path(cwd) / logPath).string();
-  int logFd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (logFd < 0) {
-    r.error = "cannot open log file '" + log + "': " + std::strerror(errno);
-    return r;
+  const std::string& cwd = o.cwd;
+  // -1: inherited. Otherwise the log (stdout, stderr) and /dev/null (stdin).
+  int logFd = -1, nullFd = -1;
+  if (!o.logPath.empty()) {
+    std::string log =
+        fs::path(o.logPath).is_absolute() || cwd.empty() ? o.logPath : (fs::path(cwd) / o.logPath).string();
+    logFd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (logFd < 0) {
+      r.error = "cannot open log file '" + log + "': " + std::strerror(errno);
+      return r;
+    }
+    nullFd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
   }
-  int nullFd = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
-  int errPipe[2];
-  if (nullFd < 0 || ::pipe2(errPipe, O_CLOEXEC) != 0) {
-    r.error = std::string("cannot set up the subprocess: ") + std::strerror(errno);
-    ::close(logFd);
+  auto closeFds = [&] {
+    if (logFd >= 0) ::close(logFd);
     if (nullFd >= 0) ::close(nullFd);
+  };
+  int errPipe[2];
+  if ((logFd >= 0 && nullFd < 0) || ::pipe2(errPipe, O_CLOEXEC) != 0) {
+    r.error = std::string("cannot set up the subprocess: ") + std::strerror(errno);
+    closeFds();
     return r;
   }
   std::vector<char*> args;
@@ -54,8 +65,7 @@ RunResult run(const std::vector<std::string>& argv, const std::string& cwd, cons
   pid_t pid = ::fork();
   if (pid < 0) {
     r.error = std::string("fork failed: ") + std::strerror(errno);
-    ::close(logFd);
-    ::close(nullFd);
+    closeFds();
     ::close(errPipe[0]);
     ::close(errPipe[1]);
     return r;
@@ -64,7 +74,7 @@ RunResult run(const std::vector<std::string>& argv, const std::string& cwd, cons
     // Child: only async-signal-safe calls from here to exec.
     int e = 0;
     if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) e = errno;
-    if (!e && (::dup2(nullFd, 0) < 0 || ::dup2(logFd, 1) < 0 || ::dup2(logFd, 2) < 0)) e = errno;
+    if (!e && logFd >= 0 && (::dup2(nullFd, 0) < 0 || ::dup2(logFd, 1) < 0 || ::dup2(logFd, 2) < 0)) e = errno;
     if (!e) {
       ::execvp(args[0], args.data());
       e = errno;
@@ -74,8 +84,7 @@ RunResult run(const std::vector<std::string>& argv, const std::string& cwd, cons
     ::_exit(127);
   }
   ::close(errPipe[1]);
-  ::close(logFd);
-  ::close(nullFd);
+  closeFds();
   int childErr = 0;
   ssize_t n;
   do {
@@ -91,10 +100,12 @@ RunResult run(const std::vector<std::string>& argv, const std::string& cwd, cons
     return r;
   }
   r.started = true;
-  if (WIFEXITED(status))
+  if (WIFEXITED(status)) {
     r.exitCode = WEXITSTATUS(status);
-  else if (WIFSIGNALED(status))
-    r.exitCode = 128 + WTERMSIG(status);
+  } else if (WIFSIGNALED(status)) {
+    r.signal = WTERMSIG(status);
+    r.exitCode = 128 + r.signal;
+  }
   return r;
 }
 

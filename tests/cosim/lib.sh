@@ -1,21 +1,16 @@
 # Shared helpers of the co-simulation tests (sourced). Each test is a script
 # that ctest runs with the gapps binary and a model cache directory; it exits 0
-# on success, 1 on a failure, 77 (ctest: skipped) when a simulator is missing.
+# on success, 1 on a failure, 77 (ctest: skipped) when a simulator is missing
+# (`need`, tests/lib/tools.sh).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+source "$here/../lib/tools.sh"
 root=$(cd "$here/../.." && pwd)
 failures=0
 
 fail() {
   echo "FAIL: $*" >&2
   failures=$((failures + 1))
-}
-
-need() {
-  if ! command -v "$1" >/dev/null 2>&1; then
-    echo "SKIP: $1 is not installed" >&2
-    exit 77
-  fi
 }
 
 # expect_clean LOG N: every "X vectors, M mismatches" line of LOG says N vectors

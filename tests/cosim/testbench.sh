@@ -5,8 +5,7 @@
 # Usage: tests/cosim/testbench.sh GAPPS
 source "$(dirname "$0")/lib.sh"
 gapps=$1
-need iverilog
-need vvp
+need iverilog vvp
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 

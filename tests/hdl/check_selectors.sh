@@ -10,7 +10,7 @@
 # Then a self-test: deliberately broken copies of the log tree must make (b) fail.
 # Usage: tests/hdl/check_selectors.sh [--no-self-test]
 # Env:   GAPPS_HDL_DIR  directory holding the two modules (default: <repo>/hdl)
-# Exit:  0 when everything passes, 1 on any failure, 2 when a tool is missing.
+# Exit:  0 when everything passes, 1 on any failure, 77 when a tool is missing.
 set -u
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
@@ -19,9 +19,8 @@ TB=$HERE/sel_tb.v
 SELF_TEST=1
 [ "${1:-}" = "--no-self-test" ] && SELF_TEST=0
 
-for t in verilator iverilog vvp yosys; do
-  command -v "$t" >/dev/null || { echo "check_selectors: $t not found (scripts/install-deps.sh)"; exit 2; }
-done
+source "$HERE/../lib/tools.sh"
+need verilator iverilog vvp yosys
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 FAILS=0

@@ -10,11 +10,13 @@
 #      is still proved, the registered module is rejected;
 #   4. a harmless edit (comments and an internal wire renamed) is still proved;
 #   5. usage: neither or both of FILE and --verilog (exit 2), a missing file (1).
-# Runtime: about a minute (diff_drive's arithmetic is most of it).
+# Runtime: about a minute (diff_drive's arithmetic is most of it). Exit 0 when
+# every check passes, 1 on a failure, 77 when yosys is missing.
 set -u
 GAPPS=${1:?usage: equiv.sh GAPPS}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
-command -v yosys >/dev/null || { echo "equiv.sh: yosys not found (scripts/install-deps.sh)"; exit 1; }
+source "$ROOT/tests/lib/tools.sh"
+need yosys
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 FAILS=0

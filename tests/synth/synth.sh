@@ -15,13 +15,13 @@
 #   5. errors: a module with more port bits than the board has pins (exit 1,
 #      with the counts), a malformed board file (file:line), usage (exit 2),
 #      yosys missing from PATH (exit 1).
-# Runtime: about a minute. Exit 0 when every check passes.
+# Runtime: about a minute. Exit 0 when every check passes, 1 on a failure, 77
+# when a tool is missing.
 set -u
 GAPPS=${1:?usage: synth.sh GAPPS}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
-for t in yosys nextpnr-ice40 icepack python3; do
-  command -v "$t" >/dev/null || { echo "synth.sh: $t not found (scripts/install-deps.sh)"; exit 1; }
-done
+source "$ROOT/tests/lib/tools.sh"
+need yosys nextpnr-ice40 icepack python3
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 FAILS=0

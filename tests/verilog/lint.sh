@@ -8,16 +8,15 @@
 #   (c) self-test: a planted out-of-range select must be reported by each tool,
 #       so that a silent tool cannot pass (a).
 # Usage: tests/verilog/lint.sh GAPPS [GAPPS_GEN]
-# Exit:  0 all passed, 1 a failure, 2 bad usage or a tool missing.
+# Exit:  0 all passed, 1 a failure, 2 bad usage, 77 a tool missing.
 set -u
 GAPPS=${1:-}
 GEN=${2:-}
 [ -x "$GAPPS" ] || { echo "usage: $0 GAPPS [GAPPS_GEN]"; exit 2; }
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
-for t in verilator iverilog yosys; do
-  command -v "$t" >/dev/null || { echo "lint: $t not found (scripts/install-deps.sh)"; exit 2; }
-done
+source "$HERE/../lib/tools.sh"
+need verilator iverilog yosys
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 FAILS=0

@@ -14,7 +14,7 @@
 source "$(dirname "$0")/../cosim/lib.sh"
 gapps=${1:?usage: names.sh GAPPS CACHE_DIR}
 cache=${2:?usage: names.sh GAPPS CACHE_DIR}
-for t in verilator iverilog yosys; do need "$t"; done
+need verilator iverilog yosys
 src="$root/tests/verilog/names/hostile.gapps"
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

@@ -5,7 +5,8 @@
 //   verilator --cc --exe --build -O3 --x-assign fast --x-initial fast --noassert
 // from the design's Verilog, the wrapper, the glue and the configuration that
 // sim/glue.h generates, linked with the shared harness library (gapps_harness:
-// sim/harness.cpp and the compiler library with the reference evaluator).
+// sim/harness.cpp and the compiler library with the reference evaluator), both
+// found through sim/data_dir.h: the installed tree, or this build.
 // Builds are cached by content: the key hashes the Verilog, the generated
 // sources, sim/model.h (the seam to the harness), the harness library's path,
 // the Verilator and compiler versions, every flag and the gapps version, so an
@@ -28,7 +29,7 @@
 
 #include <string>
 
-namespace gapps::driver {
+namespace gapps::sim {
 
 struct ModelRequest {
   std::string module;        // the design's top module (for messages)
@@ -50,4 +51,4 @@ std::string cosimCacheDir(const std::string& requested);
 // *err set (the message names the build log). Progress goes to stderr.
 std::string ensureModel(const ModelRequest& r, std::string* err);
 
-}  // namespace gapps::driver
+}  // namespace gapps::sim

@@ -1,13 +1,14 @@
-// The co-simulation model cache: see cosim_model.h.
+// The co-simulation model cache: see model_cache.h.
 //
-// The build's paths come from CMake (CMakeLists.txt, target gapps): the harness
-// library (a shared library holding the harness and the compiler library), the
-// C++ compiler CMake used and the sanitizer flags of a GAPPS_SANITIZE build. A
-// model links the harness library by path, with an rpath to it, so it always
-// runs this build's harness and evaluator: they are not part of the cache key,
-// and a change to them rebuilds no model. The seam between the model and the
-// harness is sim/model.h, whose text is part of the key.
-#include "driver/cosim_model.h"
+// The harness library (a shared library holding the harness and the compiler
+// library) and the directory of sim/model.h come from sim/data_dir.h; the C++
+// compiler CMake used, the sanitizer flags of a GAPPS_SANITIZE build and the
+// gapps version from sim/CMakeLists.txt. A model links the harness library by
+// path, with an rpath to it, so it always runs this installation's (or build's)
+// harness and evaluator: they are not part of the cache key, and a change to
+// them rebuilds no model. The seam between the model and the harness is
+// sim/model.h, whose text is part of the key.
+#include "sim/model_cache.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -23,14 +24,14 @@
 
 #include "eda/eda.h"
 #include "support/output.h"
+#include "sim/data_dir.h"
 #include "sim/hash.h"
-#include "driver/commands.h"
 
-#if !defined(GAPPS_HARNESS_LIB) || !defined(GAPPS_SIM_LINK_EXTRA) || !defined(GAPPS_SIM_CXX)
-#error "CMakeLists.txt passes GAPPS_HARNESS_LIB, GAPPS_SIM_LINK_EXTRA and GAPPS_SIM_CXX to the gapps target"
+#if !defined(GAPPS_VERSION) || !defined(GAPPS_SIM_LINK_EXTRA) || !defined(GAPPS_SIM_CXX)
+#error "sim/CMakeLists.txt passes GAPPS_VERSION, GAPPS_SIM_LINK_EXTRA and GAPPS_SIM_CXX to gapps_sim"
 #endif
 
-namespace gapps::driver {
+namespace gapps::sim {
 
 namespace fs = std::filesystem;
 
@@ -39,7 +40,8 @@ namespace {
 constexpr size_t kMaxModels = 64;
 const char* const kCacheFormat = "gapps-cosim-model-2";
 
-std::string simIncludeDir() { return std::string(GAPPS_SOURCE_DIR) + "/sim"; }
+// The directory of model.h, which the model's glue includes (-I).
+std::string simIncludeDir() { return installedPath("sim"); }
 
 std::vector<std::string> splitWords(const std::string& s) {
   std::vector<std::string> out;
@@ -57,7 +59,7 @@ std::string joinWords(const std::vector<std::string>& v) {
 
 // The libraries and flags a model links after its own objects, in link order.
 std::vector<std::string> linkItems() {
-  const std::string lib = GAPPS_HARNESS_LIB;
+  const std::string lib = runtimeFiles().harnessLibrary;
   std::vector<std::string> v = {lib, "-Wl,-rpath," + fs::path(lib).parent_path().string()};
   for (const std::string& w : splitWords(GAPPS_SIM_LINK_EXTRA)) v.push_back(w);
   return v;
@@ -168,6 +170,11 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
     *err = fmt::format("cannot create the cache directory '{}': {}", dir, ec.message());
     return "";
   }
+  for (const std::string& f : {runtimeFiles().harnessLibrary, simIncludeDir() + "/model.h"})
+    if (!fs::exists(f)) {
+      *err = fmt::format("'{}' is missing: gapps is neither installed with its run-time files nor run from its build", f);
+      return "";
+    }
   if (!eda::onPath("verilator")) {
     *err = "verilator is not on PATH (Debian package verilator)";
     return "";
@@ -178,7 +185,7 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
   const std::vector<std::string> link = linkItems();
 
   // The runtime objects depend on Verilator, the compiler, the flags and tracing only.
-  sim::ContentHash rt;
+  ContentHash rt;
   rt.add(kCacheFormat).add(verilatorVersion).add(GAPPS_SIM_CXX).add(cxxVersion).add(cxxFlags()).add(uint64_t{r.trace});
   const std::string rtDir = dir + "/runtime-" + rt.hex();
   std::vector<std::string> rtObjects;
@@ -188,8 +195,8 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
       if (!fs::exists(o)) rtObjects.clear();
   }
 
-  sim::ContentHash key;
-  key.add(kCacheFormat).add(kVersion).add(verilatorVersion).add(GAPPS_SIM_CXX).add(cxxVersion).add(cxxFlags());
+  ContentHash key;
+  key.add(kCacheFormat).add(GAPPS_VERSION).add(verilatorVersion).add(GAPPS_SIM_CXX).add(cxxVersion).add(cxxFlags());
   key.add(r.verilog).add(r.wrapperModule).add(r.wrapper).add(r.glue).add(r.config);
   key.add(uint64_t{r.trace}).add(uint64_t{r.givenVerilog});
   for (const std::string& l : link) key.add(l);
@@ -277,4 +284,4 @@ std::string ensureModel(const ModelRequest& r, std::string* err) {
   return harness;
 }
 
-}  // namespace gapps::driver
+}  // namespace gapps::sim
