@@ -2,7 +2,7 @@
 // co-simulation of the emitted Verilog against the reference evaluator.
 //
 // For each selector: emit the Verilog, find or build the Verilator model with
-// the harness (cosim_model.h), and run it; the harness (sim/harness.cpp) prints
+// the harness (sim/model_cache.h), and run it; the harness (sim/harness.cpp) prints
 // `N vectors, M mismatches` and the first mismatches in full. `--verilog F.v`
 // co-simulates a given file instead of the emitted one (a hand-edited or
 // corrupted design; its ports must be the program's). `-O` co-simulates the
@@ -12,6 +12,7 @@
 // run had no mismatch, 1 on a mismatch, a compile error or a failed build, 2 on
 // bad usage.
 #include <fmt/format.h>
+
 #include <iostream>
 
 #include "sim/glue.h"
@@ -21,8 +22,8 @@
 #include "verilog/verilog.h"
 #include "verilog/verilog_names.h"
 #include "driver/commands.h"
-#include "driver/cosim_model.h"
 #include "driver/cosim_loop.h"
+#include "sim/model_cache.h"
 
 namespace gapps::driver {
 
@@ -145,7 +146,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     go.toolVersion = kVersion;
     sim::ModelSources src = sim::generateModelSources(design, names, go);
 
-    ModelRequest req;
+    sim::ModelRequest req;
     req.module = names.module;
     req.label = sel == "given" ? o.verilog : sel + " selector";
     req.verilog = verilog;
@@ -159,7 +160,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     req.jobs = o.jobs;
     req.cacheDir = o.cacheDir;
     std::string err;
-    std::string harness = ensureModel(req, &err);
+    std::string harness = sim::ensureModel(req, &err);
     if (harness.empty()) {
       std::cerr << "gapps cosim: error: " << err << "\n";
       return 1;

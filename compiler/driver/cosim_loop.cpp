@@ -2,11 +2,6 @@
 #include "driver/cosim_loop.h"
 
 #include <fmt/format.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
-#include <cerrno>
-#include <cstring>
 #include <iostream>
 
 #include "sim/glue.h"
@@ -15,33 +10,29 @@
 #include "eda/eda.h"
 #include "verilog/verilog.h"
 #include "verilog/verilog_names.h"
-#include "driver/cosim_model.h"
-
-extern char** environ;
+#include "sim/data_dir.h"
+#include "sim/model_cache.h"
 
 namespace gapps::driver {
 
 int runHarnessProcess(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid;
-  int e = posix_spawn(&pid, args[0], nullptr, nullptr, args.data(), environ);
-  if (e != 0) {
-    std::cerr << fmt::format("gapps cosim: cannot run '{}': {}\n", argv[0], std::strerror(e));
+  // Inherits stdin, stdout and stderr (eda::run without a log).
+  eda::RunResult r = eda::run(argv, eda::RunOptions{});
+  if (!r.started) {
+    std::cerr << "gapps cosim: " << r.error << "\n";
     return 1;
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  if (r.signal != 0) {
+    std::cerr << fmt::format("gapps cosim: the harness was killed by signal {}\n", r.signal);
+    return 1;
   }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  std::cerr << fmt::format("gapps cosim: the harness was killed by signal {}\n", WTERMSIG(status));
-  return 1;
+  return r.exitCode;
 }
 
 namespace {
 
-std::string simDir() { return std::string(GAPPS_SOURCE_DIR) + "/sim"; }
+// The headers a model compiles against: installed, or in the source tree (data_dir.h).
+std::string simDir() { return sim::installedPath("sim"); }
 
 // Compiles the program and names its ports; the emitted Verilog with `selector`.
 bool compileAndEmit(const CommonOptions& co, const std::string& selector, CompiledProgram& c,
@@ -88,7 +79,7 @@ int runClosedLoop(const CommonOptions& co, const LoopOptions& l, const ModelBuil
   go.toolVersion = kVersion;
   go.plant = true;
   sim::ModelSources src = sim::generateModelSources(c.design(), names, go);
-  ModelRequest req;
+  sim::ModelRequest req;
   req.module = names.module;
   req.label = b.selector + " selector, plant " + l.plant;
   req.verilog = verilog;
@@ -104,7 +95,7 @@ int runClosedLoop(const CommonOptions& co, const LoopOptions& l, const ModelBuil
   req.extraSources = {{"plant.cpp", plantText}};
   req.keyFiles = {simDir() + "/plant.h", simDir() + "/plant_harness.h"};
   std::string err;
-  std::string harness = ensureModel(req, &err);
+  std::string harness = sim::ensureModel(req, &err);
   if (harness.empty()) {
     std::cerr << "gapps cosim: error: " << err << "\n";
     return 1;
@@ -134,7 +125,7 @@ int runUartCosim(const CommonOptions& co, const InterfaceOptions& i, const Model
   go.verilogHash = sim::hashText(design);
   go.selector = b.selector;
   sim::ModelSources src = sim::generateUartModelSources(names, go);
-  ModelRequest req;
+  sim::ModelRequest req;
   req.module = u.topModule;
   req.label = b.selector + " selector, serial interface";
   req.verilog = design;
@@ -147,7 +138,7 @@ int runUartCosim(const CommonOptions& co, const InterfaceOptions& i, const Model
   req.cacheDir = b.cacheDir;
   req.keyFiles = {simDir() + "/uart_model.h"};
   std::string err;
-  std::string harness = ensureModel(req, &err);
+  std::string harness = sim::ensureModel(req, &err);
   if (harness.empty()) {
     std::cerr << "gapps cosim: error: " << err << "\n";
     return 1;

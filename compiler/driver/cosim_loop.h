@@ -2,7 +2,7 @@
 // vector harness: the closed loop with a plant (--plant, sim/plant.h) and the
 // serial register interface driven bit by bit (--interface uart,
 // sim/uart_harness.cpp). Each builds (or finds in the cache) its own model
-// through cosim_model.h and runs it.
+// through sim/model_cache.h and runs it.
 #pragma once
 
 #include <string>

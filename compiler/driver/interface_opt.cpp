@@ -8,6 +8,7 @@
 
 #include "verilog/verilog_names.h"
 #include "driver/commands.h"
+#include "sim/data_dir.h"
 
 namespace gapps::driver {
 
@@ -15,7 +16,7 @@ namespace gapps::driver {
 // modules there, to show that the serial co-simulation catches it.
 std::string hdlDirectory() {
   if (const char* e = std::getenv("GAPPS_HDL_DIR"); e && *e) return e;
-  return std::string(GAPPS_SOURCE_DIR) + "/hdl";
+  return sim::installedPath("hdl");
 }
 
 void addInterfaceOptions(CLI::App* sub, InterfaceOptions& o) {

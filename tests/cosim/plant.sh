@@ -74,8 +74,9 @@ for fault in 1:throws:"the plant's step() threw: the wheels fell off" \
   [ -e "$tmp/f$n.csv" ] || [ -e "$tmp/f$n.svg" ] && fail "fault $label: a CSV or SVG was written"
 done
 
-# 5. a changed plant is a new model
-{ cat "$room"; echo "// changed"; } >"$tmp/room2.cpp"
+# 5. a changed plant is a new model (a change no earlier run made: the cache
+# outlives this test)
+{ cat "$room"; echo "// changed $(date +%s%N) $$"; } >"$tmp/room2.cpp"
 loop rebuilt 0 "$dd" --plant "$tmp/room2.cpp" --start 0
 grep -q "building the Verilator model" "$tmp/rebuilt.err" || fail "a changed plant did not rebuild the model"
 grep -q "0 mismatches" "$tmp/rebuilt.log" || fail "rebuilt: no clean run"
