@@ -1,9 +1,22 @@
-// Printing the reduced program (`gapps reduce`): see program.h.
+// The reduced program: its small accessors and its printing (`gapps reduce`): see program.h.
 #include <fmt/format.h>
 
 #include "ir/program.h"
 
 namespace gapps {
+
+std::vector<std::string> Program::inputNames() const {
+  std::vector<std::string> v;
+  for (const auto& i : module->inputs) v.push_back(i.name);
+  return v;
+}
+
+int Program::stringIndex(size_t field, const std::string& s) const {
+  const auto& t = stringTables[field];
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i] == s) return static_cast<int>(i);
+  return -1;
+}
 
 std::string printProgram(const Program& p, const SourceManager& sm) {
   const ExprDag& dag = p.dag;

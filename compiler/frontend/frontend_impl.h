@@ -1,0 +1,96 @@
+// The front end's state and passes (internal to compiler/frontend/): one
+// FrontEnd per file read, its members in three files by job:
+//
+//   frontend.cpp      files, includes and the two passes over the forms
+//   declarations.cpp  module, inputs, fields, constants, defrex, defgoalr, merges, top-goal
+//   syntax.cpp        the syntax of patterns, Rex expressions and goals, to template terms
+#pragma once
+
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "frontend/sexpr.h"
+#include "ir/module.h"
+#include "support/source.h"
+
+namespace gapps::front {
+
+struct BuiltinArity {
+  int min, max;  // max -1: any
+};
+// The built-in Rex operators by name (syntax.cpp).
+const std::map<std::string, BuiltinArity>& builtins();
+
+// Variables and Rex parameters of one rule or function, numbered from 0.
+struct Scope {
+  std::map<std::string, int> vars;    // ?x -> template variable
+  std::map<std::string, int> params;  // Rex parameter -> template variable
+  int next = 0;
+  int var(const std::string& n) {
+    auto it = vars.find(n);
+    if (it != vars.end()) return it->second;
+    vars[n] = next;
+    return next++;
+  }
+  int param(const std::string& n) {
+    params[n] = next;
+    return next++;
+  }
+};
+
+class FrontEnd {
+public:
+  FrontEnd(SourceManager& sm, TermArena& ta, DiagEngine& d) : sm_(sm), terms_(ta), diags_(d) {}
+
+  // Reads the forms of file mainFile (named path) and its includes into the Module.
+  Module run(int mainFile, const std::string& path);
+  static int readFile(const std::string& path, SourceManager& sm, DiagEngine& diags, const Loc& from);
+
+private:
+  // ---- files and passes (frontend.cpp) ---------------------------------------
+  static std::string canonical(const std::string& p);
+  void expand(int file, std::vector<const SExpr*>& out, std::vector<std::string>& stack);
+  void pass1(const std::vector<const SExpr*>& forms);
+  void pass2(const std::vector<const SExpr*>& forms);
+
+  // ---- declarations (declarations.cpp) ---------------------------------------
+  bool checkName(const SExpr* e, const char* what);
+  bool parseType(const SExpr* t, TypeSpec& out, bool allowString);
+  void declareInputs(const SExpr* f);
+  void declareFields(const SExpr* f);
+  bool parseDefault(const SExpr* v, FieldDecl& fd);
+  void defconst(const SExpr* f);
+  static bool mentions(const SExpr* e, const std::string& name);
+  void defrex(const SExpr* f);
+  bool parseHead(const SExpr* h, Scope& scope, GoalHead& out);
+  void defgoalr(const SExpr* f);
+  void defmergeFn(const SExpr* f, bool isMerge);
+  void topGoal(const SExpr* f);
+
+  // ---- syntax of patterns, Rex and goals (syntax.cpp) ------------------------
+  int fieldRef(const SExpr* e);
+  const Term* normalizePattern(const Term* p);
+  const Term* pattern(const SExpr* e, Scope& scope);
+  const Term* rex(const SExpr* e, Scope& scope);
+  const Term* callArg(const SExpr* e, Scope& scope);
+  std::string scopeList(const Scope& s);
+  const Term* goal(const SExpr* e, Scope& scope);
+
+  SourceManager& sm_;
+  // The s-expressions live only as long as the front end: the Module holds terms
+  // and strings, never an SExpr, so they are freed before the reduction starts
+  // (O(source size), tens of bytes a node: memory the reduction then reuses
+  // instead of faulting in; bench/results/history.md).
+  SExprArena sarena_;
+  TermArena& terms_;
+  DiagEngine& diags_;
+  Module mod_;
+  std::map<std::string, ConstDecl> consts_;
+  std::set<std::string> rexNames_;
+  std::set<std::string> included_;
+  bool sawTopGoal_ = false;
+};
+
+}  // namespace gapps::front

@@ -1,0 +1,255 @@
+// The front end's syntax checks: patterns, Rex expressions and goals checked
+// for shape (arity, known names) and converted to template terms (frontend_impl.h).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "frontend/frontend_impl.h"
+
+namespace gapps::front {
+
+const std::map<std::string, BuiltinArity>& builtins() {
+  static const std::map<std::string, BuiltinArity> b = {
+      {"+", {1, -1}},      {"-", {1, 2}},       {"*", {2, -1}},      {"abs", {1, 1}},
+      {"min", {2, -1}},    {"max", {2, -1}},    {"shl", {2, 2}},     {"shr", {2, 2}},
+      {"bitand", {2, -1}}, {"bitor", {2, -1}},  {"bitxor", {2, -1}}, {"bitnot", {1, 1}},
+      {"=", {2, 2}},       {"/=", {2, 2}},      {"!=", {2, 2}},      {"<", {2, 2}},
+      {"<=", {2, 2}},      {">", {2, 2}},       {">=", {2, 2}},      {"and", {0, -1}},
+      {"or", {0, -1}},     {"not", {1, 1}},     {"xor", {2, 2}},     {"if", {3, 3}},
+  };
+  return b;
+}
+
+const std::set<std::string> kGoalForms = {"do", "and", "or", "not", "if", "ach", "maint", "prio", "prio-and"};
+
+int FrontEnd::fieldRef(const SExpr* e) {
+  if (e->kind == SExprKind::Int) {
+    if (e->ival < 0 || e->ival >= static_cast<i128>(mod_.fields.size())) {
+      diags_.error(e->loc, fmt::format("field index {} out of range: the action vector has {} fields", toString(e->ival),
+                                       mod_.fields.size()));
+      return -1;
+    }
+    return static_cast<int>(e->ival);
+  }
+  if (e->isSym()) {
+    int i = mod_.fieldIndex(e->text);
+    if (i >= 0) return i;
+    std::string names;
+    for (const auto& fd : mod_.fields) names += (names.empty() ? "'" : ", '") + fd.name + "'";
+    diags_.error(e->loc, fmt::format("unknown action field '{}' (fields: {})", e->text, names.empty() ? "none" : names));
+    return -1;
+  }
+  diags_.error(e->loc, fmt::format("expected an action field name or index, found '{}'", toString(e)));
+  return -1;
+}
+
+// Double negation cancels in patterns: (not (not P)) is P.
+const Term* FrontEnd::normalizePattern(const Term* p) {
+  while (p->head() == "not" && p->size() == 2 && p->kids[1]->head() == "not" && p->kids[1]->size() == 2)
+    p = p->kids[1]->kids[1];
+  return p;
+}
+
+const Term* FrontEnd::pattern(const SExpr* e, Scope& scope) {
+  switch (e->kind) {
+    case SExprKind::Int: return terms_.integer(e->ival, e->loc);
+    case SExprKind::String: return terms_.str(e->text, e->loc);
+    case SExprKind::Symbol:
+      if (e->text[0] == '?') return terms_.var(scope.var(e->text), terms_.intern(e->text), e->loc);
+      return terms_.sym(e->text, e->loc);
+    case SExprKind::List: {
+      std::vector<const Term*> kids;
+      for (const SExpr* k : e->kids) kids.push_back(pattern(k, scope));
+      return terms_.list(std::move(kids), e->loc, e->square);
+    }
+  }
+  return nullptr;
+}
+
+// A Rex expression: shape checked, parameters and ?variables made template
+// variables, constants substituted. Returns a term even after an error (a
+// placeholder 0) so that checking goes on.
+const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
+  switch (e->kind) {
+    case SExprKind::Int: return terms_.integer(e->ival, e->loc);
+    case SExprKind::String: return terms_.str(e->text, e->loc);
+    case SExprKind::Symbol: {
+      const std::string& n = e->text;
+      if (n[0] == '?') return terms_.var(scope.var(n), terms_.intern(n), e->loc);
+      if (auto it = scope.params.find(n); it != scope.params.end())
+        return terms_.var(it->second, terms_.intern(n), e->loc);
+      if (auto it = consts_.find(n); it != consts_.end()) {
+        const Term* v = it->second.value;
+        return v->kind == TermKind::Int ? terms_.integer(v->ival, e->loc) : terms_.sym(*v->name, e->loc);
+      }
+      if (n == "true" || n == "false" || mod_.inputIndex(n) >= 0) return terms_.sym(n, e->loc);
+      if (rexNames_.count(n))
+        diags_.error(e->loc, fmt::format("'{}' is a function: call it as ({} ...)", n, n));
+      else
+        diags_.error(e->loc, fmt::format("unknown name '{}': not an input, constant or Rex parameter in scope{}", n,
+                                         scopeList(scope)));
+      return terms_.integer(0, e->loc);
+    }
+    case SExprKind::List: {
+      if (e->size() == 0 || !e->kids[0]->isSym() || e->square) {
+        diags_.error(e->loc, fmt::format("expected a Rex expression (an operator or function call), found '{}'", toString(e)));
+        return terms_.integer(0, e->loc);
+      }
+      const std::string& op = e->kids[0]->text;
+      int argc = static_cast<int>(e->size()) - 1;
+      auto b = builtins().find(op);
+      if (b != builtins().end()) {
+        if (argc < b->second.min || (b->second.max >= 0 && argc > b->second.max)) {
+          std::string want = b->second.max < 0 ? fmt::format("at least {}", b->second.min)
+                             : b->second.min == b->second.max ? std::to_string(b->second.min)
+                                                              : fmt::format("{} or {}", b->second.min, b->second.max);
+          diags_.error(e->loc, fmt::format("'{}' takes {} operand{}, given {}", op, want,
+                                           want == "1" ? "" : "s", argc));
+          return terms_.integer(0, e->loc);
+        }
+      } else if (!rexNames_.count(op)) {
+        if (kGoalForms.count(op) && op != "and" && op != "or" && op != "not" && op != "if")
+          diags_.error(e->loc, fmt::format("'{}' is a goal form, not a Rex expression", op));
+        else
+          diags_.error(e->kids[0]->loc, fmt::format("unknown function '{}': not a built-in operator or a defrex", op));
+        return terms_.integer(0, e->loc);
+      }
+      std::vector<const Term*> kids = {terms_.sym(op, e->kids[0]->loc)};
+      bool isCall = b == builtins().end();
+      for (size_t i = 1; i < e->size(); ++i)
+        kids.push_back(isCall ? callArg(e->kids[i], scope) : rex(e->kids[i], scope));
+      return terms_.list(std::move(kids), e->loc);
+    }
+  }
+  return nullptr;
+}
+
+// An argument of a defrex call is matched against the function's heads, so it
+// may be a compile-time term (a place such as door1) as well as a Rex
+// expression; only names bound in this scope are substituted here.
+const Term* FrontEnd::callArg(const SExpr* e, Scope& scope) {
+  if (e->isSym()) {
+    const std::string& n = e->text;
+    if (n[0] == '?') return terms_.var(scope.var(n), terms_.intern(n), e->loc);
+    if (auto it = scope.params.find(n); it != scope.params.end())
+      return terms_.var(it->second, terms_.intern(n), e->loc);
+    if (auto it = consts_.find(n); it != consts_.end()) {
+      const Term* v = it->second.value;
+      return v->kind == TermKind::Int ? terms_.integer(v->ival, e->loc) : terms_.sym(*v->name, e->loc);
+    }
+    return terms_.sym(n, e->loc);
+  }
+  if (e->isList() && !e->square && e->size() > 0 && e->kids[0]->isSym() &&
+      (builtins().count(e->kids[0]->text) || rexNames_.count(e->kids[0]->text)))
+    return rex(e, scope);
+  if (e->isList()) {
+    std::vector<const Term*> kids;
+    for (const SExpr* k : e->kids) kids.push_back(callArg(k, scope));
+    return terms_.list(std::move(kids), e->loc, e->square);
+  }
+  return rex(e, scope);
+}
+
+std::string FrontEnd::scopeList(const Scope& s) {
+  if (s.params.empty()) return "";
+  std::string out = " (parameters here: ";
+  bool first = true;
+  for (const auto& [n, v] : s.params) {
+    out += (first ? "'" : ", '") + n + "'";
+    first = false;
+  }
+  return out + ")";
+}
+
+// A goal expression, normalized. nullptr after an error.
+const Term* FrontEnd::goal(const SExpr* e, Scope& scope) {
+  if (!e->isList() || e->size() == 0 || !e->kids[0]->isSym() || e->square) {
+    diags_.error(e->loc, fmt::format("expected a goal (do, and, or, not, if, ach, maint, prio, prio-and), found '{}'",
+                                     toString(e)));
+    return nullptr;
+  }
+  const std::string& h = e->kids[0]->text;
+  const Term* headSym = terms_.sym(h, e->kids[0]->loc);
+  size_t n = e->size() - 1;
+  auto need = [&](bool ok, const char* shape) {
+    if (!ok) diags_.error(e->loc, fmt::format("malformed '{}': expected {}", h, shape));
+    return ok;
+  };
+  if (h == "do") {
+    if (!need(n == 2, "(do FIELD REX)")) return nullptr;
+    int fi = fieldRef(e->kids[1]);
+    const Term* v = rex(e->kids[2], scope);
+    if (fi < 0) return nullptr;
+    return terms_.list({headSym, terms_.integer(fi, e->kids[1]->loc), v}, e->loc);
+  }
+  if (h == "and" || h == "or" || h == "prio" || h == "prio-and") {
+    if (!need(n >= 1, "at least one goal")) return nullptr;
+    std::vector<const Term*> gs;
+    bool ok = true;
+    for (size_t i = 1; i < e->size(); ++i) {
+      const Term* g = goal(e->kids[i], scope);
+      ok = ok && g;
+      gs.push_back(g);
+    }
+    if (!ok) return nullptr;
+    // An n-ary and folds into a chain n deep (and prio-and into n of them):
+    // bounded so that the goal stays within kMaxTermDepth (term.h).
+    constexpr size_t kMaxConjuncts = kMaxTermDepth / 2;
+    if ((h == "and" || h == "prio-and") && gs.size() > kMaxConjuncts) {
+      diags_.error(e->loc, fmt::format("'{}' of {} goals: at most {} (it folds into a chain that deep); group "
+                                       "them in rules",
+                                       h, gs.size(), kMaxConjuncts));
+      return nullptr;
+    }
+    if (gs.size() == 1 && h != "prio" && h != "prio-and") return gs[0];
+    if (h == "and") {
+      // n-ary and folds left: (and (and A B) C)
+      const Term* acc = gs[0];
+      for (size_t i = 1; i < gs.size(); ++i) acc = terms_.list({headSym, acc, gs[i]}, e->loc);
+      return acc;
+    }
+    gs.insert(gs.begin(), headSym);
+    return terms_.list(std::move(gs), e->loc);
+  }
+  if (h == "not") {
+    if (!need(n == 1, "(not GOAL)")) return nullptr;
+    const Term* g = goal(e->kids[1], scope);
+    return g ? terms_.list({headSym, g}, e->loc) : nullptr;
+  }
+  if (h == "if") {
+    if (!need(n == 2 || n == 3, "(if REX GOAL [GOAL])")) return nullptr;
+    const Term* c = rex(e->kids[1], scope);
+    const Term* a = goal(e->kids[2], scope);
+    const Term* b = n == 3 ? goal(e->kids[3], scope) : nullptr;
+    if (!a || (n == 3 && !b)) return nullptr;
+    std::vector<const Term*> kids = {headSym, c, a};
+    if (b) kids.push_back(b);
+    return terms_.list(std::move(kids), e->loc);
+  }
+  if (h == "ach" || h == "maint") {
+    if (!need(n == 1 || n == 2, "(ach PATTERN [ARGS])")) return nullptr;
+    const Term* pat = normalizePattern(pattern(e->kids[1], scope));
+    std::vector<const Term*> args;
+    if (n == 2) {
+      const SExpr* a = e->kids[2];
+      if (a->isList() && a->square)
+        for (const SExpr* x : a->kids) args.push_back(rex(x, scope));
+      else
+        args.push_back(rex(a, scope));
+    }
+    Loc aloc = n == 2 ? e->kids[2]->loc : e->loc;
+    return terms_.list({headSym, pat, terms_.list(std::move(args), aloc, true)}, e->loc);
+  }
+  diags_.error(e->kids[0]->loc, fmt::format("unknown goal form '{}': expected do, and, or, not, if, ach, maint, "
+                                            "prio or prio-and",
+                                            h));
+  return nullptr;
+}
+
+
+}  // namespace gapps::front

@@ -1,0 +1,257 @@
+// The end of the reduction: every pair of the top goal resolved under its
+// bindings, its condition and actions lowered to the expression DAG, false
+// pairs dropped, then the string tables of the fields (reducer.h).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <string>
+#include <unordered_set>
+#include <vector>
+
+#include "reduce/reducer.h"
+
+namespace gapps::reduction {
+
+NodeId Reducer::lowerCond(const CondNode* c, Env env, bool real) {
+  if (c->ground) {
+    NodeId& slot = c->lowered[real ? 1 : 0];
+    if (slot == CondNode::kUnlowered) slot = lowerCondUncached(c, env, real);
+    return slot;
+  }
+  return lowerCondUncached(c, env, real);
+}
+
+bool Reducer::collectAnd(const CondNode* c, Env env, bool real, NodeId* stop) {
+  const bool r = real || c->product;
+  return pushOperand(c->a, env, r, stop) && pushOperand(c->b, env, r, stop);
+}
+
+bool Reducer::pushOperand(const CondNode* k, Env env, bool real, NodeId* stop) {
+  if (k->kind == CondNode::And && !(k->ground && k->lowered[real ? 1 : 0] != CondNode::kUnlowered))
+    return collectAnd(k, env, real, stop);
+  NodeId n = lowerCond(k, env, real);
+  if (n == kNoNode || prog_->dag.isFalse(n)) {
+    *stop = n;
+    return false;
+  }
+  opsStack_.push_back(n);
+  return true;
+}
+
+// The conjunction of the operands on opsStack_ above `at`, popped; `stop` if
+// collecting them stopped. One vector of the exact size per condition rather
+// than one grown operand by operand.
+NodeId Reducer::popAnd(size_t at, bool ok, NodeId stop) {
+  std::vector<NodeId> ops(opsStack_.begin() + static_cast<ptrdiff_t>(at), opsStack_.end());
+  opsStack_.resize(at);
+  if (!ok) return stop;
+  return prog_->dag.mkAnd(std::move(ops));
+}
+
+NodeId Reducer::lowerCondUncached(const CondNode* c, Env env, bool real) {
+  ExprDag& dag = prog_->dag;
+  switch (c->kind) {
+    case CondNode::True: return dag.trueNode();
+    case CondNode::Leaf: return lowerTerm(c->term, env, true);
+    case CondNode::And: {
+      // The operands of the whole and-tree, then one mkAnd: a condition of k
+      // conjuncts costs O(k). (An mkAnd per And node re-flattens its right
+      // operand, up to kFlatten operands, at every level: O(k x kFlatten) time
+      // and as many DAG nodes per pair, which dominated deep reductions.)
+      // The operands go on opsStack_ above `at` (a nested lowering, of a
+      // guard's alternatives, works above them and pops its own).
+      const size_t at = opsStack_.size();
+      NodeId stop = kNoNode;
+      const bool ok = collectAnd(c, env, real, &stop);
+      return popAnd(at, ok, stop);
+    }
+    case CondNode::Guard: {
+      if (!real) return dag.trueNode();
+      std::vector<NodeId> d;
+      for (size_t i = 0; i < c->ndom; ++i) {
+        const CondNode* x = c->dom[i];
+        NodeId n = lowerCond(x, env, true);
+        if (n == kNoNode) return kNoNode;
+        d.push_back(n);
+      }
+      return dag.mkNot(dag.mkOr(std::move(d)));
+    }
+  }
+  return kNoNode;
+}
+
+NodeId Reducer::lowerTerm(const Term* t, Env env, bool isBool) {
+  const Term* r = terms_.resolve(t, env);
+  checkGrowth(t->loc, "a Rex expression");
+  if (!r->ground) {
+    const Term* v = firstVar(r, nullptr);
+    diags_.error(v ? v->loc : t->loc,
+                 fmt::format("compile-time variable '{}' is never bound in the derivation of this pair",
+                             v && v->name ? *v->name : "?"),
+                 r == v ? std::vector<std::pair<Loc, std::string>>{}
+                        : std::vector<std::pair<Loc, std::string>>{{t->loc, fmt::format("in '{}'", shortText(r))}});
+    return kNoNode;
+  }
+  return isBool ? lower_.lowerBool(r) : lower_.lower(r);
+}
+
+NodeId Reducer::lowerAction(const Term* t, Env env, size_t field) {
+  const FieldDecl& f = mod_.fields[field];
+  const Term* r = terms_.resolve(t, env);
+  // A bool field takes the literals 0 and 1 too; any other value must have the
+  // field's type, which is checked here for a message that names the field.
+  const bool literal01 = r->kind == TermKind::Int && (r->ival == 0 || r->ival == 1);
+  NodeId n = lowerTerm(t, env, f.type.kind == VType::Bool && literal01);
+  if (n == kNoNode) return n;
+  const ValueType& vt = prog_->dag.node(n).type;
+  if (vt.kind != f.type.kind) {
+    const char* want = f.type.kind == VType::Bool ? "bool" : f.type.kind == VType::Str ? "a string" : "an integer";
+    diags_.error(r->loc, fmt::format("field '{}' of type {} takes {}, but '{}' is {}", f.name, f.type.str(), want,
+                                     shortText(r),
+                                     vt.kind == VType::Bool ? "bool" : vt.kind == VType::Str ? "a string" : "an integer"));
+    return kNoNode;
+  }
+  if (vt.kind == VType::Int) {
+    const ValueType& ft = fieldTypes_[field];
+    // The message is a function of (r, field): a term shared by many pairs
+    // (a memoized goal's action, a cross product's copies) is formatted once,
+    // not once per pair only for the engine to drop the duplicate.
+    if ((vt.lo < ft.lo || vt.hi > ft.hi) && fitWarned_.insert({r, field}).second)
+      diags_.report({Severity::Warning, r->loc,
+                     fmt::format("the value '{}' in [{}, {}] does not fit field '{}' of type {}: it is "
+                                 "stored modulo 2^{}",
+                                 shortText(r), toString(vt.lo), toString(vt.hi), f.name, f.type.str(),
+                                 f.type.width),
+                     {}, "a value that does not fit its field", true, vt.lo, vt.hi});
+  }
+  return n;
+}
+
+// The text of a pair's goal and its head (Origin::head). Pairs of a memoized
+// goal share its (ground, resolved once) goal term, so both are made once per
+// goal term, not once per pair.
+const std::pair<std::string, std::string>& Reducer::originText(const Term* goal) {
+  auto it = originText_.find(goal);
+  if (it == originText_.end()) it = originText_.emplace(goal, std::make_pair(goalText(goal), goalHead(goal))).first;
+  return it->second;
+}
+
+namespace {
+
+std::string atomText(const Term* t) {
+  while (t->isList() && t->size() > 0) t = t->kids[0];
+  if (t->kind == TermKind::Int) return toString(t->ival);
+  return t->name ? *t->name : std::string();
+}
+
+}  // namespace
+
+std::string Reducer::goalHead(const Term* g) const {
+  const Form f = formOf(g);
+  if ((f == Form::Ach || f == Form::Maint) && g->size() > 1) return g->head() + "_" + atomText(g->kids[1]);
+  if (f == Form::And && g->size() > 1) {
+    std::string s;
+    for (size_t i = 1; i < g->size(); ++i) s += (i > 1 ? "_and_" : "") + goalHead(g->kids[i]);
+    return s;
+  }
+  return atomText(g);
+}
+
+void Reducer::finish(const Seq& top) {
+  WrapStack wraps;
+  if (top) finishSeq(*top, wraps);
+  buildStringTables();
+}
+
+void Reducer::finishSeq(const SeqNode& s, WrapStack& wraps) {
+  switch (s.kind) {
+    case SeqNode::Leaf:
+      for (const RawPair* p = s.leafPairs(); p != s.leafPairs() + s.size; ++p) finishPair(*p, lowerUnder(wraps, *p));
+      return;
+    case SeqNode::Cat:
+      for (const Seq& k : s.kids) finishSeq(*k, wraps);
+      return;
+    case SeqNode::Wrap:
+      wraps.push(s.cond);
+      finishSeq(*s.kids[0], wraps);
+      wraps.pop();
+      return;
+  }
+}
+
+NodeId Reducer::lowerUnder(WrapStack& w, const RawPair& p) {
+  const bool own = p.cond->kind != CondNode::True;  // conds_.conj(wk, true) is wk
+  if (w.conds.empty()) return lowerCond(p.cond, p.env, false);
+  if (w.conds.size() == 1 && !own) return lowerCond(w.conds[0], p.env, false);
+  const size_t at = opsStack_.size();
+  opsStack_.insert(opsStack_.end(), w.lowered.begin(), w.lowered.end());
+  NodeId stop = kNoNode;
+  bool ok = true;
+  for (size_t i = w.lowered.size(); ok && i < w.conds.size(); ++i) {
+    const CondNode* c = w.conds[i];
+    ok = pushOperand(c, p.env, false, &stop);
+    // A ground leaf lowers to one operand, the same for every pair.
+    if (ok && i == w.lowered.size() && c->kind == CondNode::Leaf && c->ground) w.lowered.push_back(opsStack_.back());
+  }
+  if (ok && own) ok = pushOperand(p.cond, p.env, false, &stop);
+  return popAnd(at, ok, stop);
+}
+
+void Reducer::finishPair(const RawPair& p, NodeId c) {
+  Pair out;
+  out.cond = c;
+  out.action.reserve(mod_.fields.size());
+  bool ok = c != kNoNode;
+  for (size_t i = 0; i < mod_.fields.size(); ++i) {
+    NodeId a = p.act[i] ? lowerAction(p.act[i], p.env, i) : kNoNode;
+    ok = ok && (!p.act[i] || a != kNoNode);
+    out.action.push_back(a);
+  }
+  if (!ok || prog_->dag.isFalse(c)) return;
+  const OriginRec* o = p.origin;
+  if (o->goal) {
+    const auto& [text, head] = originText(terms_.resolve(o->goal, p.env));
+    out.origin = {text, o->ruleLoc, o->formLoc, head};
+  } else {
+    out.origin = {"top-goal", o->ruleLoc, o->formLoc, "top"};
+  }
+  prog_->pairs.push_back(std::move(out));
+}
+
+void Reducer::buildStringTables() {
+  const ExprDag& dag = prog_->dag;
+  prog_->stringTables.assign(mod_.fields.size(), {});
+  for (size_t f = 0; f < mod_.fields.size(); ++f) {
+    if (mod_.fields[f].type.kind != VType::Str) continue;
+    std::unordered_set<NodeId> seen;
+    std::vector<std::string> found;
+    std::vector<NodeId> stack;
+    for (const Pair& p : prog_->pairs)
+      if (p.action[f] != kNoNode) stack.push_back(p.action[f]);
+    while (!stack.empty()) {
+      NodeId n = stack.back();
+      stack.pop_back();
+      if (!seen.insert(n).second) continue;
+      const Node& nd = dag.node(n);
+      if (nd.op == Op::Const && nd.type.kind == VType::Str)
+        found.push_back(dag.stringOf(nd.value));
+      else if (nd.op == Op::Mux) {
+        stack.push_back(nd.args[1]);
+        stack.push_back(nd.args[2]);
+      }
+    }
+    const auto& locs = lower_.stringLocs();
+    std::sort(found.begin(), found.end(), [&](const std::string& a, const std::string& b) {
+      auto ia = locs.find(a), ib = locs.find(b);
+      Loc la = ia == locs.end() ? Loc{} : ia->second, lb = ib == locs.end() ? Loc{} : ib->second;
+      if (la == lb) return a < b;
+      return la < lb;
+    });
+    std::vector<std::string>& table = prog_->stringTables[f];
+    table.push_back(mod_.fields[f].dfltString);
+    for (const std::string& s : found)
+      if (std::find(table.begin(), table.end(), s) == table.end()) table.push_back(s);
+  }
+}
+
+}  // namespace gapps::reduction

@@ -1,0 +1,152 @@
+// ach/maint goals in the reduction: the rules whose heads match a goal, each
+// applied to it, the memo of ground goals and goals that recur in their own
+// reduction (reducer.h).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <string>
+
+#include "reduce/reducer.h"
+
+namespace gapps::reduction {
+
+bool Reducer::matchHead(const GoalHead& h, const Term* goal, int base, Env& env) {
+  if ((goal->kids[0]->name == maintName_) != h.maint) return false;
+  const Term* args = goal->kids[2];
+  if (args->size() != h.params.size()) return false;
+  auto e = terms_.unify(terms_.instantiate(h.pattern, base), goal->kids[1], env);
+  if (!e) return false;
+  env = *e;
+  for (size_t k = 0; k < h.params.size(); ++k) env = terms_.bind(env, base + h.params[k], args->kids[k]);
+  return true;
+}
+
+// Evaluates a matched rule's body. Bindings of the rule's own variables are
+// substituted into the body; only bindings of the caller's variables are kept
+// in the environment handed on (so binding chains stay short).
+Res Reducer::applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env callerEnv) {
+  const Term* body = terms_.instantiateResolved(r.body, base, e);
+  Env out = callerEnv;
+  std::vector<std::pair<int, const Term*>> kept;
+  for (Env b = e; b != callerEnv && b; b = b->parent)
+    if (b->var < base) kept.push_back({b->var, b->val});
+  for (auto it = kept.rbegin(); it != kept.rend(); ++it) out = terms_.bind(out, it->first, terms_.resolve(it->second, e));
+  Ctx saved = ctx_;
+  // The goal is resolved when it is printed (finish, chainNotes): the pairs'
+  // environments extend e's bindings of the caller's variables.
+  ctx_ = {goal, r.loc};
+  checkGrowth(goal->loc, "a goal", goal);
+  if (static_cast<int>(chain_.size()) >= opts_.maxDepth) {
+    diags_.error(goal->loc,
+                 fmt::format("reduction deeper than {} nested rule applications (--max-depth): '{}'", opts_.maxDepth,
+                             shortText(terms_.resolve(goal, e))),
+                 chainNotes());
+    throw LimitError{};
+  }
+  chain_.push_back({goal, e, goal->loc});
+  Res p = eval(body, out);
+  chain_.pop_back();
+  ctx_ = saved;
+  return p;
+}
+
+Res Reducer::evalGoal(const Term* g, Env env) {
+  const Term* rg = terms_.resolve(g, env);
+  checkGrowth(g->loc, "a goal", g);
+  if (rg->ground) {
+    auto it = memo_.find(rg);
+    if (it != memo_.end()) return memoHit(it->second, env);
+  }
+  // A ground goal is its own only variant: it is looked up by value (its cached
+  // hash, then structure), in O(1) rather than a key as long as its text, which
+  // for a large goal on a long chain would cost O(depth x size) time and memory.
+  std::string key = rg->ground ? std::string() : variantKey(rg, nullptr);
+  if (rg->ground ? groundOnChain_.count(rg) > 0 : onChain_.count(key) > 0) {
+    diags_.error(g->loc, fmt::format("the goal '{}' recurs in its own reduction", shortText(rg)), chainNotes());
+    return {};
+  }
+  if (rg->ground)
+    groundOnChain_.insert(rg);
+  else
+    onChain_.insert(key);
+  ResBuilder out;
+  bool matched = false;
+  for (size_t ri : rules_.candidates(g->kids[0]->name == maintName_, g->kids[1], env)) {
+    const GoalRule& r = mod_.rules[ri];
+    int base = terms_.freshVars(r.nvars);
+    Env e = env;
+    if (!matchHead(r.heads[0], g, base, e)) continue;
+    matched = true;
+    Res p = applyRule(r, g, base, e, env);
+    checkSize(out.size + p.size(), g);
+    out.add(std::move(p));
+  }
+  if (rg->ground)
+    groundOnChain_.erase(rg);
+  else
+    onChain_.erase(key);
+  if (!matched)
+    diags_.report({Severity::Warning, g->loc, fmt::format("no rule matches the goal '{}'", shortText(rg)),
+                   chainNotes(), "a goal that no rule matches"});
+  Res res = out.done();
+  if (res.size() == 0) prog_->emptyGoals.push_back({goalText(rg), g->loc, !matched});
+  if (rg->ground) return memoize(g, rg, std::move(res), env);
+  return res;
+}
+
+// Nothing outside can bind a variable made inside a ground goal's reduction,
+// so its pairs are closed over their own bindings and memoized. A pair
+// without bindings is closed already (subst and resolve are the identity): a
+// result without any is memoized as it is, a large one in O(1). Deep chains
+// of ground goals are all such.
+Res Reducer::memoize(const Term* g, const Term* rg, Res res, Env env) {
+  if (res.anyEnv()) {
+    Pairs ps = take(conds_, std::move(res));
+    for (RawPair& p : ps) {
+      if (!p.env) continue;
+      p.cond = conds_.subst(p.cond, p.env);
+      p.act = resolveActs(p.act, p.env);
+      if (p.origin->goal && !p.origin->goal->ground) {
+        p.origin =
+            origins_.make(OriginRec{terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
+      }
+      p.env = nullptr;
+    }
+    res = Res{std::move(ps), nullptr};
+  }
+  checkGrowth(g->loc, "a goal", g);
+  if (!res.seq && res.pairs.size() > kEager) res = Res{{}, std::move(res).toSeq()};
+  return memoHit(memo_.emplace(rg, std::move(res)).first->second, env);
+}
+
+// A memoized (closed) result handed to a caller under env: its pairs carry
+// env on, for what follows them in a cross product. O(1) for a large result
+// without bindings, else a copy.
+Res Reducer::memoHit(const Res& m, Env env) {
+  if (m.seq && !env) return m;
+  Pairs ps = m.seq ? materialize(conds_, m.seq) : m.pairs;
+  for (RawPair& p : ps) p.env = env;
+  return Res{std::move(ps), nullptr};
+}
+
+const Term* const* Reducer::resolveActs(const Term* const* act, Env env) {
+  const size_t nf = mod_.fields.size();
+  size_t i = 0;
+  const Term* changed = nullptr;
+  for (; i < nf; ++i) {
+    if (!act[i]) continue;
+    const Term* r = terms_.resolve(act[i], env);
+    if (r != act[i]) {
+      changed = r;
+      break;
+    }
+  }
+  if (i == nf) return act;
+  const Term** out = actArena_.alloc(nf);
+  std::copy(act, act + i, out);
+  out[i] = changed;
+  for (++i; i < nf; ++i) out[i] = act[i] ? terms_.resolve(act[i], env) : nullptr;
+  return out;
+}
+
+}  // namespace gapps::reduction

@@ -1,0 +1,123 @@
+// Merging in the reduction: one pair of a cross product (an `and` of two
+// goals), its actions merged field by field by the mergeability test and the
+// merge function of each field set on both sides (reducer.h).
+#include <algorithm>
+#include <cstdint>
+
+#include "reduce/reducer.h"
+
+namespace gapps::reduction {
+
+bool Reducer::combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r) {
+  r.env = q.env;
+  r.origin = orig;
+  r.cond = conds_.conj(p.cond, q.cond, true);
+  const size_t nf = mod_.fields.size();
+  r.set = p.set | q.set;
+  if (nf <= 64) {
+    // By the masks of set fields: a copy of p's actions, q's where p has ⊥, and
+    // the mergeability logic only on the fields both set (most cross products
+    // set few fields on each side: O(fields) copy plus O(shared) work).
+    // Built in a buffer and stored only if it differs from p's and q's arrays:
+    // a goal conjoined with one that sets no new field (or with one that sets
+    // them all) shares an array, and a wide conjunction's intermediate
+    // products were most of the reduction's memory.
+    const Term* buf[64];
+    std::copy(p.act, p.act + nf, buf);
+    for (uint64_t m = q.set & ~p.set; m; m &= m - 1) {
+      const size_t i = static_cast<size_t>(__builtin_ctzll(m));
+      buf[i] = q.act[i];
+    }
+    // The result equals a side that sets every field set (the masks) and
+    // whose values the merges kept: ⊥ is nullptr, so the other fields agree.
+    bool likeP = (q.set & ~p.set) == 0;
+    bool likeQ = (p.set & ~q.set) == 0;
+    for (uint64_t m = q.set & p.set; m; m &= m - 1) {
+      const size_t i = static_cast<size_t>(__builtin_ctzll(m));
+      if (!mergeField(i, p.act[i], q.act[i], orig, r, buf[i])) return false;
+      likeP = likeP && buf[i] == p.act[i];
+      likeQ = likeQ && buf[i] == q.act[i];
+    }
+    r.act = likeP ? p.act : likeQ ? q.act : actArena_.copy(buf, nf);
+    return true;
+  }
+  const Term** act = actArena_.alloc(nf);
+  r.act = act;
+  for (size_t i = 0; i < nf; ++i) {
+    const Term* a = p.act[i];
+    const Term* b = q.act[i];
+    if (!a || !b) {
+      act[i] = a ? a : b;
+      continue;
+    }
+    if (!mergeField(i, a, b, orig, r, act[i])) return false;
+  }
+  return true;
+}
+
+bool Reducer::mergeField(size_t i, const Term* a, const Term* b, const OriginRec* orig, RawPair& r,
+                         const Term*& out) {
+  {
+    const MergeDef& mg = mod_.mergeability[i];
+    const MergeDef& mf = mod_.merge[i];
+    const Term* test = nullptr;
+    if (mg.body) {
+      test = mergeBody(mg, a, b);
+    } else if (MergeSeen* seen = mergeSeen(i, a, b, r.env); seen->outcome != MergeSeen::Unknown) {
+      if (seen->outcome == MergeSeen::Never) return false;
+      // Same: mergeable, no run-time test
+    } else {
+      const Term* ra = terms_.resolve(a, r.env);
+      const Term* rb = terms_.resolve(b, r.env);
+      if (ra->ground && rb->ground) {
+        // A bool field's values are lowered as bools, so that the literals 0 and 1
+        // are false and true here as they are in the stored action.
+        const bool isBool = mod_.fields[i].type.kind == VType::Bool;
+        NodeId na = isBool ? lower_.lowerBool(ra) : lower_.lower(ra);
+        NodeId nb = isBool ? lower_.lowerBool(rb) : lower_.lower(rb);
+        if (na != kNoNode && nb != kNoNode && na == nb) {
+          test = nullptr;  // identical: mergeable, no run-time test
+          *seen = {a, b, r.env, i, MergeSeen::Same};
+        } else if (na != kNoNode && nb != kNoNode && prog_->dag.isConst(na) && prog_->dag.isConst(nb)) {
+          *seen = {a, b, r.env, i, MergeSeen::Never};
+          return false;  // distinct constants: never mergeable
+        } else {
+          test = mk({eqSym_, ra, rb}, orig->formLoc);
+        }
+      } else {
+        test = mk({eqSym_, a, b}, orig->formLoc);
+      }
+    }
+    if (test) {
+      if (test->ground) {
+        NodeId n = lower_.lowerBool(test);
+        if (n != kNoNode && prog_->dag.isFalse(n)) return false;
+        if (n == kNoNode || !prog_->dag.isTrue(n)) r.cond = conds_.conj(r.cond, conds_.leaf(test), false);
+      } else {
+        r.cond = conds_.conj(r.cond, conds_.leaf(test), false);
+      }
+    }
+    out = mf.body ? mergeBody(mf, a, b) : a;
+  }
+  return true;
+}
+
+Reducer::MergeSeen* Reducer::mergeSeen(size_t i, const Term* a, const Term* b, Env env) {
+  size_t h = reinterpret_cast<uintptr_t>(a) * 0x9e3779b97f4a7c15ULL;
+  h ^= reinterpret_cast<uintptr_t>(b) * 0xc2b2ae3d27d4eb4fULL;
+  h ^= reinterpret_cast<uintptr_t>(env) * 0x165667b19e3779f9ULL;
+  h ^= i * 0x27d4eb2f165667c5ULL;
+  MergeSeen& m = mergeSeen_[(h >> 40) % kMergeSeen];
+  if (m.a != a || m.b != b || m.env != env || m.field != i) m = MergeSeen{};
+  return &m;
+}
+
+const Term* Reducer::mergeBody(const MergeDef& d, const Term* a, const Term* b) {
+  int base = terms_.freshVars(d.nvars);
+  Env e = terms_.bind(terms_.bind(nullptr, base, a), base + 1, b);
+  const Term* r = terms_.instantiateResolved(d.body, base, e);
+  checkGrowth(d.loc, "a merge");
+  return r;
+}
+
+}  // namespace gapps::reduction

@@ -1,0 +1,234 @@
+// The Reducer: the state of one reduction and the members that do its jobs,
+// each job in a file of its own (internal to compiler/reduce/):
+//
+//   reduce.cpp   the goal forms: eval of do, and, or, not, if, prio, prio-and,
+//                the context of messages (the chain of goals)
+//   goals.cpp    ach/maint goals: matching rule heads, applying rules, the
+//                memo of ground goals, goals that recur in their own reduction
+//   merge.cpp    one pair of a cross product: merging the actions field by field
+//   finish.cpp   the end: resolve, lower to the DAG, drop false pairs, string tables
+//
+// and the data they share in rule_index.h, conditions.h and pairs.h.
+#pragma once
+
+#include <fmt/format.h>
+
+#include <memory>
+#include <string>
+#include <unordered_set>
+#include <utility>
+#include <vector>
+
+#include <absl/container/flat_hash_map.h>
+#include <absl/container/flat_hash_set.h>
+
+#include "ir/program.h"
+#include "reduce/conditions.h"
+#include "reduce/lower_rex.h"
+#include "reduce/pairs.h"
+#include "reduce/reduce.h"
+#include "reduce/rule_index.h"
+#include "support/arena.h"
+
+namespace gapps::reduction {
+
+// Thrown to stop the reduction once a limit is passed (reported first).
+struct LimitError {};
+
+// Goals nested in one derivation (eval() calls within eval() calls). A goal
+// term nests at most kMaxTermDepth (term.h), and each rule application adds a
+// few levels; past this the reduction stops with an error instead of
+// overflowing the C++ stack (compile.cpp gives the compilation a large one).
+constexpr int kMaxGoalNesting = 2 * kMaxTermDepth;
+
+struct NestGuard {
+  explicit NestGuard(int& n) : n_(n) { ++n_; }
+  ~NestGuard() { --n_; }
+  NestGuard(const NestGuard&) = delete;
+  NestGuard& operator=(const NestGuard&) = delete;
+  int& n_;
+};
+
+class Reducer {
+public:
+  Reducer(std::shared_ptr<const Module> mod, TermArena& terms, DiagEngine& diags, const ReduceOptions& opts);
+  std::unique_ptr<Program> run();
+
+private:
+  // ---- context of messages (reduce.cpp) -------------------------------------
+
+  const OriginRec* origin(Loc formLoc) { return origins_.make(OriginRec{ctx_.goal, ctx_.ruleLoc, formLoc}); }
+  // The chain of goals being reduced, innermost first, as notes of a message.
+  std::vector<std::pair<Loc, std::string>> chainNotes();
+  // Stops once a result has more than --max-pairs pairs. O(1) unless it stops.
+  void checkSize(size_t n, const Term* g) {
+    if (n > opts_.maxPairs) sizeError(g);
+  }
+  [[noreturn]] void sizeError(const Term* g);
+  // Stops once a term has grown past the limits of term.h, reporting at `at`
+  // (unless the Rex lowering reported it first).
+  // O(1) unless it stops: the text of `goal` is made only for the message.
+  void checkGrowth(Loc at, const char* what, const Term* goal = nullptr) {
+    if (terms_.overflowed()) growthError(at, what, goal);
+  }
+  [[noreturn]] void growthError(Loc at, const char* what, const Term* goal);
+  [[noreturn]] void nestedTooDeep(const Term* g);
+  // A goal as the user wrote it: (ach P) for an ach with no Rex arguments.
+  // `limit`: the text may stop once it is longer (shortText), so that naming a
+  // deep goal costs O(limit), not O(size of the goal).
+  std::string goalText(const Term* g, size_t limit = SIZE_MAX) const;
+  std::string shortText(const Term* g) const;
+  const Term* mk(std::vector<const Term*> kids, Loc loc) { return terms_.list(std::move(kids), loc); }
+
+  // The goal form of g, by the address of its interned head symbol: eval()
+  // dispatches on every goal of every derivation, where string compares would
+  // cost O(length of the head) each.
+  enum class Form { Do, And, Or, Not, If, Ach, Maint, Prio, PrioAnd, Empty, Other };
+  static constexpr size_t kFormCount = 10;
+  static constexpr const char* kFormText[kFormCount] = {"do",   "and",   "or",   "not",      "if",
+                                                        "ach",  "maint", "prio", "prio-and", "%empty"};
+  Form formOf(const Term* g) const {
+    if (g->kind != TermKind::List || g->kids.empty() || g->kids[0]->kind != TermKind::Sym) return Form::Other;
+    const std::string* h = g->kids[0]->name;
+    for (size_t i = 0; i < kFormCount; ++i)
+      if (formNames_[i] == h) return static_cast<Form>(i);
+    return Form::Other;
+  }
+
+  // ---- the goal forms (reduce.cpp) ------------------------------------------
+
+  Res eval(const Term* g, Env env);
+  Res evalOr(const Term* g, Env env);
+  Res evalPrioAnd(const Term* g, Env env);
+  Res evalDo(const Term* g, Env env);
+  // The goal (not g), pushed one level inward; nullptr for the empty program.
+  const Term* negate(const Term* g, Loc at);
+  Res evalIf(const Term* g, Env env);
+  Res evalPrio(const Term* g, const std::vector<const Term*>& alts, Env env);
+  Res evalAnd(const Term* g, Env env);
+
+  // ---- ach/maint goals (goals.cpp) ------------------------------------------
+
+  // Unifies a rule head (template, renamed to `base`) with the goal (ach PAT [ARGS])
+  // and binds the head's Rex parameters to the goal's argument expressions.
+  bool matchHead(const GoalHead& h, const Term* goal, int base, Env& env);
+  Res applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env callerEnv);
+  Res evalGoal(const Term* g, Env env);
+  Res memoize(const Term* g, const Term* rg, Res res, Env env);
+  Res memoHit(const Res& m, Env env);
+  // The action array with every term resolved under env: act itself when no
+  // term changes (O(fields), no allocation), else a new array.
+  const Term* const* resolveActs(const Term* const* act, Env env);
+
+  // ---- merging (merge.cpp) --------------------------------------------------
+
+  // One pair of a cross product; false if it is unmergeable at compile time.
+  bool combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r);
+  // Field i set on both sides (a, b): its mergeability test joins r.cond and its
+  // merged value goes to out; false if unmergeable at compile time.
+  bool mergeField(size_t i, const Term* a, const Term* b, const OriginRec* orig, RawPair& r, const Term*& out);
+  // The decided outcomes of the default mergeability test (equal values) by the
+  // operands' addresses: a cross product merges the same two action terms once
+  // per pair of pairs, and the test (resolve, two lowerings, each a hash lookup)
+  // is a large share of a wide conjunction. Exact: the test is a function of
+  // (field, a, b, env), and a repeat of it makes no node and no message (the
+  // lowerings are cached). Direct-mapped, O(1); a collision only recomputes.
+  struct MergeSeen {
+    enum Outcome : uint8_t { Unknown, Same, Never };
+    const Term* a = nullptr;
+    const Term* b = nullptr;
+    Env env = nullptr;
+    size_t field = 0;
+    Outcome outcome = Unknown;
+  };
+  static constexpr size_t kMergeSeen = 1024;
+  // The slot of (i, a, b, env): the entry if it holds them, else the slot reset.
+  MergeSeen* mergeSeen(size_t i, const Term* a, const Term* b, Env env);
+  const Term* mergeBody(const MergeDef& d, const Term* a, const Term* b);
+
+  // ---- the end: resolve, lower, drop false pairs (finish.cpp) ----------------
+
+  NodeId lowerCond(const CondNode* c, Env env, bool real);
+  // Lowers the operands of the and-tree at c, left to right, onto opsStack_.
+  // Stops at the first error or false operand: returns false with *stop set to it.
+  bool collectAnd(const CondNode* c, Env env, bool real, NodeId* stop);
+  // One operand of an and-tree: an And is opened unless it is ground and already lowered.
+  bool pushOperand(const CondNode* k, Env env, bool real, NodeId* stop);
+  // The conjunction of the operands on opsStack_ above `at`, popped; `stop` if
+  // collecting them stopped.
+  NodeId popAnd(size_t at, bool ok, NodeId stop);
+  NodeId lowerCondUncached(const CondNode* c, Env env, bool real);
+  NodeId lowerTerm(const Term* t, Env env, bool isBool);
+  NodeId lowerAction(const Term* t, Env env, size_t field);
+  // The text of a pair's goal and its head (Origin::head), made once per goal term.
+  const std::pair<std::string, std::string>& originText(const Term* goal);
+  std::string goalHead(const Term* g) const;
+  // The program: the pairs of the top goal's sequence in order, each lowered.
+  void finish(const Seq& top);
+  // The conditions of the Wraps above the part of the sequence being finished,
+  // outermost first, and the lowerings of their longest prefix of ground leaves
+  // that lowered to neither false nor an error. Every pair below shares that
+  // prefix: a pair under k Wraps copies it (O(k) words) rather than making k
+  // calls.
+  struct WrapStack {
+    std::vector<const CondNode*> conds;
+    std::vector<NodeId> lowered;  // of conds[0 .. lowered.size())
+    void push(const CondNode* c) { conds.push_back(c); }
+    void pop() {
+      conds.pop_back();
+      if (lowered.size() > conds.size()) lowered.pop_back();
+    }
+  };
+  void finishSeq(const SeqNode& s, WrapStack& wraps);
+  // The lowered condition of p under the Wraps w1..wk: what lowerCond gives for
+  // the tree conj(w1, conj(w2, .. conj(wk, p.cond))) that materialize would
+  // build, in the same order of lowering, without building it: O(k + p's tree).
+  NodeId lowerUnder(WrapStack& w, const RawPair& p);
+  // One pair of the program, its condition c lowered: dropped if c is false or
+  // something in it could not be lowered (reported there).
+  void finishPair(const RawPair& p, NodeId c);
+  // Each string field's table: its default first, then the strings its actions
+  // can take, in order of their first appearance in the source.
+  void buildStringTables();
+
+  // ---- state ----------------------------------------------------------------
+
+  struct Ctx {
+    const Term* goal;
+    Loc ruleLoc;
+  };
+  struct ChainEntry {  // a goal being reduced: its text is made only for a message
+    const Term* goal;
+    Env env;
+    Loc loc;
+  };
+
+  const Module& mod_;
+  TermArena& terms_;
+  DiagEngine& diags_;
+  ReduceOptions opts_;
+  std::unique_ptr<Program> prog_;
+  RexLowering lower_;
+  Conditions conds_;
+  RuleIndex rules_;
+  ArrayArena<const Term*> actArena_;
+  ArrayArena<OriginRec> origins_;
+  const CondNode* trueNode_;
+  const Term* notSym_;
+  const Term* eqSym_;
+  const std::string* formNames_[kFormCount] = {};
+  const std::string* maintName_ = nullptr;
+  Ctx ctx_{nullptr, Loc{}};
+  std::vector<ChainEntry> chain_;
+  std::unordered_set<std::string> onChain_;
+  absl::flat_hash_set<const Term*, TermHash, TermEq> groundOnChain_;
+  absl::flat_hash_map<const Term*, Res, TermHash, TermEq> memo_;  // small: eager; large: a sequence
+  int evalNesting_ = 0;
+  absl::flat_hash_map<const Term*, std::pair<std::string, std::string>> originText_;  // goal -> (text, head)
+  absl::flat_hash_set<std::pair<const Term*, size_t>> fitWarned_;  // (value, field) warned of in lowerAction
+  std::vector<ValueType> fieldTypes_;  // each field's range, made once (lowerAction asks per pair and field)
+  std::vector<NodeId> opsStack_;  // collectAnd's operands, a stack of nested lowerings
+  std::vector<MergeSeen> mergeSeen_ = std::vector<MergeSeen>(kMergeSeen);
+};
+
+}  // namespace gapps::reduction
