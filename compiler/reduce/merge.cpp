@@ -1,12 +1,78 @@
-// Merging in the reduction: one pair of a cross product (an `and` of two
-// goals), its actions merged field by field by the mergeability test and the
-// merge function of each field set on both sides (reducer.h).
+// Conjunction in the reduction: eval (and A B) by the conjunctive rules or as
+// the cross product of the pairs of A and B, each pair's actions merged field
+// by field by the mergeability test and the merge function of each field set
+// on both sides (reducer.h). combine is in this file with its one caller,
+// evalAnd, so that it is inlined into the loop over the product.
 #include <algorithm>
 #include <cstdint>
+#include <optional>
+
+#include <absl/container/flat_hash_map.h>
 
 #include "reduce/reducer.h"
 
 namespace gapps::reduction {
+
+Res Reducer::evalAnd(const Term* g, Env env) {
+  const Term* A = g->kids[1];
+  const Term* B = g->kids[2];
+  auto isGoal = [this](const Term* t) {
+    Form f = formOf(t);
+    return f == Form::Ach || f == Form::Maint;
+  };
+  if (!mod_.conjRules.empty() && isGoal(A) && isGoal(B)) {
+    ResBuilder out;
+    bool any = false;
+    for (const GoalRule& r : mod_.conjRules) {
+      for (int order = 0; order < 2; ++order) {
+        const Term* x = order == 0 ? A : B;
+        const Term* y = order == 0 ? B : A;
+        int base = terms_.freshVars(r.nvars);
+        Env e = env;
+        if (!matchHead(r.heads[0], x, base, e) || !matchHead(r.heads[1], y, base, e)) continue;
+        any = true;
+        Res p = applyRule(r, g, base, e, env);
+        checkSize(out.size + p.size(), g);
+        out.add(std::move(p));
+        break;  // each rule at most once
+      }
+    }
+    if (any) return out.done();
+  }
+  Res sa = eval(A, env);  // pa points into it
+  const PairSpan pa = view(conds_, sa);
+  Pairs out;
+  // B is evaluated once per distinct binding environment of A's pairs. Most
+  // often all share one, which needs no map (a map and a vector grown pair by
+  // pair were three allocations per `and`).
+  std::optional<Res> b0;  // pb0 points into it
+  PairSpan pb0;
+  Env e0 = nullptr;
+  absl::flat_hash_map<Env, Pairs> byEnv;  // the environments after the first
+  const OriginRec* orig = origin(g->loc);
+  for (const RawPair& p : pa) {
+    PairSpan pb;  // valid until the next emplace (a flat map moves its values)
+    if (!b0) {
+      e0 = p.env;
+      b0 = eval(B, p.env);
+      pb = pb0 = view(conds_, *b0);
+      out.reserve(std::min<size_t>(pa.n * pb.n, 4096));  // most products keep most pairs
+    } else if (p.env == e0) {
+      pb = pb0;
+    } else {
+      auto it = byEnv.find(p.env);
+      if (it == byEnv.end()) it = byEnv.emplace(p.env, take(conds_, eval(B, p.env))).first;
+      pb = {it->second.data(), it->second.size()};
+    }
+    for (const RawPair& q : pb) {
+      RawPair r;
+      if (!combine(p, q, orig, r)) continue;
+      checkSize(out.size() + 1, g);
+      out.push_back(std::move(r));
+    }
+  }
+  return Res{std::move(out), nullptr};
+}
 
 bool Reducer::combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r) {
   r.env = q.env;

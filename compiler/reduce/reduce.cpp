@@ -32,17 +32,14 @@
 // goal's rules extend in O(1) however many pairs it holds. Ground ach/maint
 // goals are memoized; conditions are shared trees, so a cross product costs
 // O(1) per pair plus one term per field.
-#include "reduce/reduce.h"
-
-#include <fmt/format.h>
+//
+// This file: the forms other than ach/maint (goals.cpp) and and (merge.cpp),
+// and the context of messages; the Reducer's layout is in reducer.h.
 #include "reduce/reduce.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <optional>
-
-#include <absl/container/flat_hash_map.h>
 
 #include "reduce/reducer.h"
 
@@ -253,67 +250,6 @@ Res Reducer::evalPrio(const Term* g, const std::vector<const Term*>& alts, Env e
       out.push_back(q);
     }
     if (!dom.empty()) guards = conds_.conj(guards, conds_.guard(std::move(dom)), false);
-  }
-  return Res{std::move(out), nullptr};
-}
-
-Res Reducer::evalAnd(const Term* g, Env env) {
-  const Term* A = g->kids[1];
-  const Term* B = g->kids[2];
-  auto isGoal = [this](const Term* t) {
-    Form f = formOf(t);
-    return f == Form::Ach || f == Form::Maint;
-  };
-  if (!mod_.conjRules.empty() && isGoal(A) && isGoal(B)) {
-    ResBuilder out;
-    bool any = false;
-    for (const GoalRule& r : mod_.conjRules) {
-      for (int order = 0; order < 2; ++order) {
-        const Term* x = order == 0 ? A : B;
-        const Term* y = order == 0 ? B : A;
-        int base = terms_.freshVars(r.nvars);
-        Env e = env;
-        if (!matchHead(r.heads[0], x, base, e) || !matchHead(r.heads[1], y, base, e)) continue;
-        any = true;
-        Res p = applyRule(r, g, base, e, env);
-        checkSize(out.size + p.size(), g);
-        out.add(std::move(p));
-        break;  // each rule at most once
-      }
-    }
-    if (any) return out.done();
-  }
-  Res sa = eval(A, env);  // pa points into it
-  const PairSpan pa = view(conds_, sa);
-  Pairs out;
-  // B is evaluated once per distinct binding environment of A's pairs. Most
-  // often all share one, which needs no map (a map and a vector grown pair by
-  // pair were three allocations per `and`).
-  std::optional<Res> b0;  // pb0 points into it
-  PairSpan pb0;
-  Env e0 = nullptr;
-  absl::flat_hash_map<Env, Pairs> byEnv;  // the environments after the first
-  const OriginRec* orig = origin(g->loc);
-  for (const RawPair& p : pa) {
-    PairSpan pb;  // valid until the next emplace (a flat map moves its values)
-    if (!b0) {
-      e0 = p.env;
-      b0 = eval(B, p.env);
-      pb = pb0 = view(conds_, *b0);
-      out.reserve(std::min<size_t>(pa.n * pb.n, 4096));  // most products keep most pairs
-    } else if (p.env == e0) {
-      pb = pb0;
-    } else {
-      auto it = byEnv.find(p.env);
-      if (it == byEnv.end()) it = byEnv.emplace(p.env, take(conds_, eval(B, p.env))).first;
-      pb = {it->second.data(), it->second.size()};
-    }
-    for (const RawPair& q : pb) {
-      RawPair r;
-      if (!combine(p, q, orig, r)) continue;
-      checkSize(out.size() + 1, g);
-      out.push_back(std::move(r));
-    }
   }
   return Res{std::move(out), nullptr};
 }

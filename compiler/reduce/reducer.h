@@ -5,10 +5,13 @@
 //                the context of messages (the chain of goals)
 //   goals.cpp    ach/maint goals: matching rule heads, applying rules, the
 //                memo of ground goals, goals that recur in their own reduction
-//   merge.cpp    one pair of a cross product: merging the actions field by field
+//   merge.cpp    `and`: conjunctive rules, the cross product, merging actions
 //   finish.cpp   the end: resolve, lower to the DAG, drop false pairs, string tables
 //
-// and the data they share in rule_index.h, conditions.h and pairs.h.
+// and the data they share in rule_index.h, conditions.h and pairs.h. The
+// members marked inline are defined in the one file that calls them, on a path
+// taken per pair, so that the compiler inlines them there as it would a
+// function private to that file.
 #pragma once
 
 #include <fmt/format.h>
@@ -100,12 +103,11 @@ private:
   Res eval(const Term* g, Env env);
   Res evalOr(const Term* g, Env env);
   Res evalPrioAnd(const Term* g, Env env);
-  Res evalDo(const Term* g, Env env);
+  inline Res evalDo(const Term* g, Env env);
   // The goal (not g), pushed one level inward; nullptr for the empty program.
   const Term* negate(const Term* g, Loc at);
   Res evalIf(const Term* g, Env env);
   Res evalPrio(const Term* g, const std::vector<const Term*>& alts, Env env);
-  Res evalAnd(const Term* g, Env env);
 
   // ---- ach/maint goals (goals.cpp) ------------------------------------------
 
@@ -120,10 +122,12 @@ private:
   // term changes (O(fields), no allocation), else a new array.
   const Term* const* resolveActs(const Term* const* act, Env env);
 
-  // ---- merging (merge.cpp) --------------------------------------------------
+  // ---- conjunction and merging (merge.cpp) ----------------------------------
+
+  Res evalAnd(const Term* g, Env env);
 
   // One pair of a cross product; false if it is unmergeable at compile time.
-  bool combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r);
+  inline bool combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r);
   // Field i set on both sides (a, b): its mergeability test joins r.cond and its
   // merged value goes to out; false if unmergeable at compile time.
   bool mergeField(size_t i, const Term* a, const Term* b, const OriginRec* orig, RawPair& r, const Term*& out);
@@ -143,7 +147,7 @@ private:
   };
   static constexpr size_t kMergeSeen = 1024;
   // The slot of (i, a, b, env): the entry if it holds them, else the slot reset.
-  MergeSeen* mergeSeen(size_t i, const Term* a, const Term* b, Env env);
+  inline MergeSeen* mergeSeen(size_t i, const Term* a, const Term* b, Env env);
   const Term* mergeBody(const MergeDef& d, const Term* a, const Term* b);
 
   // ---- the end: resolve, lower, drop false pairs (finish.cpp) ----------------
@@ -159,7 +163,7 @@ private:
   NodeId popAnd(size_t at, bool ok, NodeId stop);
   NodeId lowerCondUncached(const CondNode* c, Env env, bool real);
   NodeId lowerTerm(const Term* t, Env env, bool isBool);
-  NodeId lowerAction(const Term* t, Env env, size_t field);
+  inline NodeId lowerAction(const Term* t, Env env, size_t field);
   // The text of a pair's goal and its head (Origin::head), made once per goal term.
   const std::pair<std::string, std::string>& originText(const Term* goal);
   std::string goalHead(const Term* g) const;
