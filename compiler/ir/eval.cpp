@@ -8,9 +8,8 @@
 
 namespace gapps {
 
-Evaluator::Step Evaluator::compile(Op op, i128 k, const ValueType& type, const std::vector<ValueType>& argTypes,
-                                   const std::vector<uint32_t>& args, uint32_t dst, std::vector<uint32_t>& argSlots,
-                                   std::vector<Slow>& slow) {
+Evaluator::Step Evaluator::compile(Op op, i128 k, const ValueType& type, const std::vector<uint32_t>& args,
+                                   uint32_t dst, std::vector<uint32_t>& argSlots, std::vector<Slow>& slow) {
   auto arg = [&](size_t j) { return j < args.size() ? args[j] : 0u; };
   Step s{Kind::Apply, dst, arg(0), arg(1), arg(2)};
   const bool smallShift = k >= 0 && k <= 127;
@@ -55,8 +54,7 @@ Evaluator::Step Evaluator::compile(Op op, i128 k, const ValueType& type, const s
   }
   s.kind = Kind::Apply;
   s.a = static_cast<uint32_t>(slow.size());
-  slow.push_back(Slow{op, static_cast<uint32_t>(argSlots.size()), static_cast<uint32_t>(args.size()), k, type,
-                      argTypes});
+  slow.push_back(Slow{op, static_cast<uint32_t>(argSlots.size()), static_cast<uint32_t>(args.size()), k, type});
   argSlots.insert(argSlots.end(), args.begin(), args.end());
   return s;
 }
@@ -113,15 +111,14 @@ void Evaluator::exec(const Step* s, const Step* e, i128* V, const i128* inputs, 
         // No allocation: scratch has the capacity of the widest such node.
         scratch.resize(w.count);
         for (uint32_t j = 0; j < w.count; ++j) scratch[j] = V[argSlots[w.first + j]];
-        v = ExprDag::apply(w.op, scratch, w.k, w.type, w.argTypes);
+        v = ExprDag::apply(w.op, scratch, w.k, w.type);
         break;
       }
     }
   }
 }
 
-i128 Evaluator::applyStep(Op op, const std::vector<i128>& operands, i128 k, const ValueType& type,
-                          const std::vector<ValueType>& argTypes) {
+i128 Evaluator::applyStep(Op op, const std::vector<i128>& operands, i128 k, const ValueType& type) {
   // Slot 0 is the constant 0, as in an Evaluator; operand j in slot 1 + j;
   // the result in the slot after them.
   std::vector<i128> V(operands.size() + 2, 0);
@@ -135,7 +132,7 @@ i128 Evaluator::applyStep(Op op, const std::vector<i128>& operands, i128 k, cons
   std::vector<Slow> slow;
   std::vector<i128> scratch;
   // An Input node's k is its index: here, the index of the operand to read.
-  Step s = compile(op, k, type, argTypes, args, dst, argSlots, slow);
+  Step s = compile(op, k, type, args, dst, argSlots, slow);
   exec(&s, &s + 1, V.data(), operands.data(), argSlots.data(), slow.data(), scratch);
   return V[dst];
 }
@@ -155,7 +152,6 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
   // Slots in id order: operands before their users, so all_ is topological.
   std::vector<uint32_t> stepOf(dag.size(), ~0u);
   std::vector<uint32_t> args;
-  std::vector<ValueType> argTypes;
   size_t widest = 0;
   for (size_t i = 0; i < dag.size(); ++i) {
     if (!need[i]) continue;
@@ -165,13 +161,9 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
     vals_.push_back(n.op == Op::Const ? n.value : 0);  // a constant: the same every vector
     if (n.op == Op::Const) continue;
     args.clear();
-    argTypes.clear();
-    for (NodeId a : n.args) {
-      args.push_back(slotOf_[static_cast<size_t>(a)]);
-      argTypes.push_back(dag.node(a).type);
-    }
+    for (NodeId a : n.args) args.push_back(slotOf_[static_cast<size_t>(a)]);
     stepOf[i] = static_cast<uint32_t>(all_.size());
-    all_.push_back(compile(n.op, n.value, n.type, argTypes, args, slot, argSlots_, slow_));
+    all_.push_back(compile(n.op, n.value, n.type, args, slot, argSlots_, slow_));
     widest = std::max(widest, n.args.size());
   }
   operands_.reserve(widest);

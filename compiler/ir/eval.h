@@ -41,8 +41,7 @@ public:
 
   // The evaluator's value of one node, by the same compiled step and the same
   // code as run(): for the test that checks it against ExprDag::apply.
-  static i128 applyStep(Op op, const std::vector<i128>& operands, i128 k, const ValueType& type,
-                        const std::vector<ValueType>& argTypes);
+  static i128 applyStep(Op op, const std::vector<i128>& operands, i128 k, const ValueType& type);
 
 private:
   // One node the pairs need, other than a constant (constants are stored once,
@@ -52,12 +51,10 @@ private:
   // contiguous, not spread over the whole DAG. The common operations are
   // computed inline in one switch (exec) with exactly ExprDag::apply's
   // expressions; the rest (Kind::Apply: BitNot, whose value depends on its
-  // k, and shifts of an amount outside [0, 127]) call
-  // ExprDag::apply. Against one apply call per node (and a Step of 128 bytes
-  // over values indexed by node id), computing every needed node this way ran
-  // the evaluator alone about 3x faster (`gapps cosim --only evaluator`,
-  // diff_drive and 1000 generated pairs, same checksums); with the pair-by-pair
-  // order below, 7x (diff_drive) and 90x (1000 pairs), bench/results/cosim.md.
+  // k, and shifts of an amount outside [0, 127]) call ExprDag::apply. A step
+  // is one switch case over dense slots, where an apply call per node builds
+  // an operand vector and dispatches again (the measured speed-ups are in
+  // bench/results/history.md and cosim.md).
   // Memory: 20 bytes a step, 4 bytes per DAG node (slotOf_), 16 per slot.
   enum class Kind : uint8_t {
     Input, Add, Sub, Neg, Mul, Abs, Min, Max, Shl, Shr, BitAnd, BitOr, BitXor,
@@ -77,7 +74,6 @@ private:
     uint32_t first, count;  // operand slots: argSlots_[first .. first + count)
     i128 k;
     ValueType type;
-    std::vector<ValueType> argTypes;
   };
   // What a field's value becomes when an action stores it.
   struct FieldOut {
@@ -89,9 +85,8 @@ private:
   };
 
   // Compiles a node with operand slots `args` into a Step writing `dst`.
-  static Step compile(Op op, i128 k, const ValueType& type, const std::vector<ValueType>& argTypes,
-                      const std::vector<uint32_t>& args, uint32_t dst, std::vector<uint32_t>& argSlots,
-                      std::vector<Slow>& slow);
+  static Step compile(Op op, i128 k, const ValueType& type, const std::vector<uint32_t>& args, uint32_t dst,
+                      std::vector<uint32_t>& argSlots, std::vector<Slow>& slow);
   // Runs steps [s, e) over the slot values V.
   static void exec(const Step* s, const Step* e, i128* V, const i128* inputs, const uint32_t* argSlots,
                    const Slow* slow, std::vector<i128>& scratch);
@@ -110,9 +105,9 @@ private:
   // Pair by pair: run() computes the steps of condition 0, tests it, then
   // those of condition 1 not already computed, ... and at the first true one,
   // k, the steps of pair k's action not in conditions 0..k. Nodes not needed
-  // for the result are skipped: with 1000 generated pairs, 30x faster than
-  // computing every needed node (the first true pair comes early on the
-  // cosim vectors; most actions are never computed). The condition steps are
+  // for the result are skipped: O(the conditions up to the first true one and
+  // its action) rather than O(every needed node), as the first true pair comes
+  // early on most vectors and most actions are never computed. The condition steps are
   // those of all_ once over; the action steps of different pairs may repeat
   // shared nodes, so when they would exceed kLazyLimit x all_ (a program whose
   // pairs share one large action), run() computes all_ instead (lazy_ false).

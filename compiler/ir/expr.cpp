@@ -81,9 +81,8 @@ size_t ExprDag::KeyHash::operator()(const KeyView& k) const {
   for (size_t i = 0; i < k.n; ++i) h ^= static_cast<uint64_t>(k.args[i]) + 0x9e3779b9 + (h << 6) + (h >> 2);
   // The combine above leaves the high bits poorly mixed for small, sequential
   // operand ids, and absl's table takes the slot from the high bits and the
-  // control byte from the low 7: without a final mix, probes grew with the table
-  // (intern's instructions per node 2.8x from 10,000 to 100,000 pairs of a wide
-  // program). murmur3's 64-bit finalizer, O(1).
+  // control byte from the low 7: without a final mix, probes grow with the table
+  // (bench/results/history.md). murmur3's 64-bit finalizer, O(1).
   h ^= h >> 33;
   h *= 0xff51afd7ed558ccdULL;
   h ^= h >> 33;
@@ -152,8 +151,7 @@ NodeId ExprDag::constStr(const std::string& s) {
   return intern(Node{Op::Const, ValueType::string(), {}, id});
 }
 
-i128 ExprDag::apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& /*resultType*/,
-                    const std::vector<ValueType>& /*argTypes*/) {
+i128 ExprDag::apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& /*resultType*/) {
   switch (op) {
     case Op::Const:
     case Op::Input: return 0;
@@ -418,7 +416,7 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
   if (allConst) {
     std::vector<i128> v;
     for (NodeId a : args) v.push_back(nodes_[a].value);
-    i128 r = apply(op, v, k, rt, t);
+    i128 r = apply(op, v, k, rt);
     if (rt.kind == VType::Bool) return constBool(r != 0);
     if (rt.kind == VType::Str) return intern(Node{Op::Const, ValueType::string(), {}, r});
     return constInt(r);

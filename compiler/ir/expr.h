@@ -68,7 +68,6 @@ public:
   NodeId constBool(bool b);
   NodeId constStr(const std::string& s);
   NodeId trueNode() { return constBool(true); }
-  NodeId falseNode() { return constBool(false); }
 
   // Builds (or finds) op(args); `k` is the shift of Shl/Shr. On a width or type
   // error returns kNoNode and sets *err (type errors are the caller's to find
@@ -92,8 +91,7 @@ public:
   size_t stringCount() const { return strings_.size(); }
 
   // Exact value of op on constant operand values (the evaluator's semantics).
-  static i128 apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& resultType,
-                    const std::vector<ValueType>& argTypes);
+  static i128 apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& resultType);
 
   // S-expression text of a node, for `gapps reduce` and messages; `inputNames`
   // names Input nodes.

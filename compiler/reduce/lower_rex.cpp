@@ -53,8 +53,8 @@ bool RexLowering::expectKind(const Term* at, NodeId n, VType kind, const char* w
   if (n == kNoNode) return false;
   if (dag_.node(n).type.kind == kind) return true;
   const char* want = kind == VType::Bool ? "bool" : kind == VType::Int ? "an integer" : "a string";
-  // `what` names the operator by a {} only now: formatting it for every operand
-  // that type-checks was a tenth of the lowering's time.
+  // `what` names the operator by a {} only now, for a message: formatting it for
+  // every operand that type-checks would cost a format per operand lowered.
   std::string w = op ? fmt::format(fmt::runtime(what), *op) : std::string(what);
   diags_.error(at->loc, fmt::format("{} must be {}, but '{}' is {}", w, want, toString(at), typeName(n)),
                chainNotes());
@@ -130,8 +130,8 @@ NodeId RexLowering::lowerUncached(const Term* t) {
     case TermKind::List: break;
   }
   const std::string& op = t->head();
-  // By the address of the interned head symbol: a chain of string compares per
-  // term was a measurable part of lowering. O(1).
+  // By the address of the interned head symbol: O(1), where a chain of string
+  // compares costs O(operators) per term.
   RexOp code = RexOp::Call;
   if (!t->kids.empty() && t->kids[0]->kind == TermKind::Sym)
     if (auto it = ops_.find(t->kids[0]->name); it != ops_.end()) code = it->second;

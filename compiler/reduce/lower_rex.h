@@ -26,8 +26,6 @@ public:
   NodeId lowerBool(const Term* t);
   // The earliest source location of each string literal (for the field string tables).
   const std::unordered_map<std::string, Loc>& stringLocs() const { return stringLocs_; }
-  // The Input node of input i.
-  NodeId inputNode(size_t i) const { return inputNodes_[i]; }
 
 private:
   NodeId lowerUncached(const Term* t);
@@ -49,8 +47,8 @@ private:
   absl::flat_hash_map<const Term*, NodeId, TermHash, TermEq> byValue_;
   std::unordered_map<std::string, Loc> stringLocs_;
   // The defrex expansions in progress, outermost first. Their notes are made
-  // only for a message: formatting every call's text as it was expanded was a
-  // tenth of a reduction with many defrex calls.
+  // only for a message: formatting every call's text as it was expanded would
+  // cost O(size of the call) per expansion.
   struct Call {
     const Term* call;
     const RexDef* def;

@@ -1,16 +1,16 @@
 // A bump allocator for objects and arrays of a trivially copyable type (terms,
 // bindings, condition nodes, arrays of pointers).
 //
-// The reduction builds millions of small objects that live as long as the
-// compilation. One heap block each (a std::vector, a deque's 512-byte block) cost
-// a malloc and a free apiece, a third of the reduction's time, and 16 bytes of
-// malloc header on arrays of 2 to 12 pointers. Here an allocation is O(1), a
-// pointer bump; everything is freed at once with the arena, nothing one by one.
+// The reduction builds O(pairs x depth) small objects that live as long as the
+// compilation. One heap block each (a std::vector, a deque's 512-byte block)
+// costs a malloc and a free apiece, and a malloc header on arrays of a few
+// pointers. Here an allocation is O(1), a pointer bump; everything is freed at
+// once with the arena, nothing one by one (bench/results/history.md).
 //
 // Blocks double from 64 KiB to 8 MiB, so a small program costs little memory and
 // a large one few blocks. Blocks of 2 MiB and more are aligned to 2 MiB and
-// marked for transparent huge pages: at 100,000 pairs the first touch of fresh
-// memory (a page fault per 4 KiB) was a quarter of the run; a huge page takes
+// marked for transparent huge pages: the first touch of fresh memory costs a
+// page fault per 4 KiB page, a large share of a large run; a huge page takes
 // one fault per 2 MiB.
 #pragma once
 

@@ -184,12 +184,8 @@ TEST(SmtEncoding, MatchesExactSemanticsOnRandomExpressions) {
       if (n.op == Op::Const) val[i] = n.value;
       if (n.op == Op::Const || n.op == Op::Input) continue;
       std::vector<i128> a;
-      std::vector<ValueType> ts;
-      for (NodeId x : n.args) {
-        a.push_back(val[static_cast<size_t>(x)]);
-        ts.push_back(dag.node(x).type);
-      }
-      val[i] = ExprDag::apply(n.op, a, n.value, n.type, ts);
+      for (NodeId x : n.args) a.push_back(val[static_cast<size_t>(x)]);
+      val[i] = ExprDag::apply(n.op, a, n.value, n.type);
     }
     for (size_t i = 0; i < dag.size(); ++i) {
       const Node& n = dag.node(static_cast<NodeId>(i));

@@ -41,9 +41,9 @@ std::string str(const std::vector<i128>& a) {
 }
 
 // applyStep (the evaluator's step) equals ExprDag::apply on `a`.
-void expectSame(Op op, const std::vector<i128>& a, i128 k, const ValueType& rt, const std::vector<ValueType>& t) {
-  i128 want = ExprDag::apply(op, a, k, rt, t);
-  i128 got = Evaluator::applyStep(op, a, k, rt, t);
+void expectSame(Op op, const std::vector<i128>& a, i128 k, const ValueType& rt) {
+  i128 want = ExprDag::apply(op, a, k, rt);
+  i128 got = Evaluator::applyStep(op, a, k, rt);
   ASSERT_EQ(toString(got), toString(want)) << opName(op) << " k=" << toString(k) << " on" << str(a);
 }
 
@@ -67,21 +67,21 @@ TEST(EvalFast, IntegerOperationsAgreeWithApply) {
         for (i128 v : ys) {
           const std::vector<i128> a = {u, v};
           for (Op op : {Op::Add, Op::Sub, Op::Min, Op::Max, Op::BitAnd, Op::BitOr, Op::BitXor})
-            expectSame(op, a, 0, rt, {tx, ty});
-          for (Op op : {Op::Eq, Op::Ne, Op::Lt, Op::Le}) expectSame(op, a, 0, b, {tx, ty});
+            expectSame(op, a, 0, rt);
+          for (Op op : {Op::Eq, Op::Ne, Op::Lt, Op::Le}) expectSame(op, a, 0, b);
           // The DAG refuses products of more than 64 bits; exact in i128 up to 126.
-          if (x.width + y.width <= 126) expectSame(Op::Mul, a, 0, rt, {tx, ty});
-          expectSame(Op::Mux, {1, u, v}, 0, rt, {b, tx, ty});
-          expectSame(Op::Mux, {0, u, v}, 0, rt, {b, tx, ty});
+          if (x.width + y.width <= 126) expectSame(Op::Mul, a, 0, rt);
+          expectSame(Op::Mux, {1, u, v}, 0, rt);
+          expectSame(Op::Mux, {0, u, v}, 0, rt);
           if (HasFatalFailure()) return;  // the first failure only
         }
       for (i128 u : xs) {
-        for (Op op : {Op::Neg, Op::Abs, Op::BitNot}) expectSame(op, {u}, 0, rt, {tx});
-        if (!tx.isSigned) expectSame(Op::BitNot, {u}, tx.width, rt, {tx});  // of a (uint N) input
+        for (Op op : {Op::Neg, Op::Abs, Op::BitNot}) expectSame(op, {u}, 0, rt);
+        if (!tx.isSigned) expectSame(Op::BitNot, {u}, tx.width, rt);  // of a (uint N) input
         for (int k : {0, 1, 2, 7, 31, 63, 64, 100, 127})
-          expectSame(Op::Shr, {u}, k, rt, {tx});
+          expectSame(Op::Shr, {u}, k, rt);
         for (int k : {0, 1, 5, 32, 64})
-          if (x.width + k <= 126) expectSame(Op::Shl, {u}, k, rt, {tx});
+          if (x.width + k <= 126) expectSame(Op::Shl, {u}, k, rt);
       }
     }
 }
@@ -94,12 +94,11 @@ TEST(EvalFast, BooleanOperationsAgreeWithApply) {
     for (uint32_t bits = 0; bits < (1u << n); ++bits) {
       std::vector<i128> a;
       for (size_t j = 0; j < n; ++j) a.push_back((bits >> j) & 1);
-      std::vector<ValueType> t(n, b);
-      expectSame(Op::And, a, 0, b, t);
-      expectSame(Op::Or, a, 0, b, t);
-      if (n == 1) expectSame(Op::Not, a, 0, b, t);
-      if (n == 2) expectSame(Op::Xor, a, 0, b, t);
-      if (n == 3) expectSame(Op::Mux, a, 0, b, t);
+      expectSame(Op::And, a, 0, b);
+      expectSame(Op::Or, a, 0, b);
+      if (n == 1) expectSame(Op::Not, a, 0, b);
+      if (n == 2) expectSame(Op::Xor, a, 0, b);
+      if (n == 3) expectSame(Op::Mux, a, 0, b);
     }
 }
 
@@ -107,7 +106,7 @@ TEST(EvalFast, InputReadsItsIndex) {
   // apply has no value for an input (0); the step reads inputs[k].
   const std::vector<i128> in = {5, -9, 1};
   for (int k = 0; k < 3; ++k)
-    EXPECT_EQ(toString(Evaluator::applyStep(Op::Input, in, k, ValueType::declared(8, true), {})),
+    EXPECT_EQ(toString(Evaluator::applyStep(Op::Input, in, k, ValueType::declared(8, true))),
               toString(in[static_cast<size_t>(k)]));
 }
 
@@ -117,7 +116,6 @@ EvalResult reference(const Program& p, const std::vector<i128>& in, std::vector<
   const ExprDag& dag = p.dag;
   vals.assign(dag.size(), 0);
   std::vector<i128> ops;
-  std::vector<ValueType> types;
   for (size_t i = 0; i < dag.size(); ++i) {
     const Node& n = dag.node(static_cast<NodeId>(i));
     if (n.op == Op::Const) {
@@ -129,12 +127,8 @@ EvalResult reference(const Program& p, const std::vector<i128>& in, std::vector<
       continue;
     }
     ops.clear();
-    types.clear();
-    for (NodeId a : n.args) {
-      ops.push_back(vals[static_cast<size_t>(a)]);
-      types.push_back(dag.node(a).type);
-    }
-    vals[i] = ExprDag::apply(n.op, ops, n.value, n.type, types);
+    for (NodeId a : n.args) ops.push_back(vals[static_cast<size_t>(a)]);
+    vals[i] = ExprDag::apply(n.op, ops, n.value, n.type);
   }
   EvalResult r;
   const auto& fields = p.fields();

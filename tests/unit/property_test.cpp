@@ -672,12 +672,8 @@ public:
       v = value(n.args[0]) ? value(n.args[1]) : value(n.args[2]);
     } else {
       std::vector<i128> a;
-      std::vector<ValueType> t;
-      for (NodeId x : n.args) {
-        a.push_back(value(x));
-        t.push_back(dag_.node(x).type);
-      }
-      v = ExprDag::apply(n.op, a, n.value, n.type, t);
+      for (NodeId x : n.args) a.push_back(value(x));
+      v = ExprDag::apply(n.op, a, n.value, n.type);
     }
     m = v;
     return v;
