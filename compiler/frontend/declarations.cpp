@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "frontend/frontend_impl.h"
+#include "ir/ops.h"
 
 namespace gapps::front {
 
@@ -210,7 +211,7 @@ void FrontEnd::defrex(const SExpr* f) {
   d.name = head->kids[0]->text;
   d.loc = f->loc;
   d.headText = toString(head);
-  if (builtins().count(d.name) || d.name == "true" || d.name == "false") {
+  if (findRexOp(d.name) || d.name == "true" || d.name == "false") {
     diags_.error(head->kids[0]->loc, fmt::format("'{}' is a built-in operator and cannot be redefined", d.name));
     return;
   }

@@ -17,12 +17,6 @@
 
 namespace gapps::front {
 
-struct BuiltinArity {
-  int min, max;  // max -1: any
-};
-// The built-in Rex operators by name (syntax.cpp).
-const std::map<std::string, BuiltinArity>& builtins();
-
 // Variables and Rex parameters of one rule or function, numbered from 0.
 struct Scope {
   std::map<std::string, int> vars;    // ?x -> template variable

@@ -10,20 +10,9 @@
 #include <sstream>
 
 #include "frontend/frontend_impl.h"
+#include "ir/ops.h"
 
 namespace gapps::front {
-
-const std::map<std::string, BuiltinArity>& builtins() {
-  static const std::map<std::string, BuiltinArity> b = {
-      {"+", {1, -1}},      {"-", {1, 2}},       {"*", {2, -1}},      {"abs", {1, 1}},
-      {"min", {2, -1}},    {"max", {2, -1}},    {"shl", {2, 2}},     {"shr", {2, 2}},
-      {"bitand", {2, -1}}, {"bitor", {2, -1}},  {"bitxor", {2, -1}}, {"bitnot", {1, 1}},
-      {"=", {2, 2}},       {"/=", {2, 2}},      {"!=", {2, 2}},      {"<", {2, 2}},
-      {"<=", {2, 2}},      {">", {2, 2}},       {">=", {2, 2}},      {"and", {0, -1}},
-      {"or", {0, -1}},     {"not", {1, 1}},     {"xor", {2, 2}},     {"if", {3, 3}},
-  };
-  return b;
-}
 
 const std::set<std::string> kGoalForms = {"do", "and", "or", "not", "if", "ach", "maint", "prio", "prio-and"};
 
@@ -102,12 +91,12 @@ const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
       }
       const std::string& op = e->kids[0]->text;
       int argc = static_cast<int>(e->size()) - 1;
-      auto b = builtins().find(op);
-      if (b != builtins().end()) {
-        if (argc < b->second.min || (b->second.max >= 0 && argc > b->second.max)) {
-          std::string want = b->second.max < 0 ? fmt::format("at least {}", b->second.min)
-                             : b->second.min == b->second.max ? std::to_string(b->second.min)
-                                                              : fmt::format("{} or {}", b->second.min, b->second.max);
+      const RexOpInfo* b = findRexOp(op);  // the operator table, ir/ops.h
+      if (b) {
+        if (argc < b->minArgs || (b->maxArgs >= 0 && argc > b->maxArgs)) {
+          std::string want = b->maxArgs < 0 ? fmt::format("at least {}", b->minArgs)
+                             : b->minArgs == b->maxArgs ? std::to_string(b->minArgs)
+                                                        : fmt::format("{} or {}", b->minArgs, b->maxArgs);
           diags_.error(e->loc, fmt::format("'{}' takes {} operand{}, given {}", op, want,
                                            want == "1" ? "" : "s", argc));
           return terms_.integer(0, e->loc);
@@ -120,7 +109,7 @@ const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
         return terms_.integer(0, e->loc);
       }
       std::vector<const Term*> kids = {terms_.sym(op, e->kids[0]->loc)};
-      bool isCall = b == builtins().end();
+      bool isCall = !b;
       for (size_t i = 1; i < e->size(); ++i)
         kids.push_back(isCall ? callArg(e->kids[i], scope) : rex(e->kids[i], scope));
       return terms_.list(std::move(kids), e->loc);
@@ -145,7 +134,7 @@ const Term* FrontEnd::callArg(const SExpr* e, Scope& scope) {
     return terms_.sym(n, e->loc);
   }
   if (e->isList() && !e->square && e->size() > 0 && e->kids[0]->isSym() &&
-      (builtins().count(e->kids[0]->text) || rexNames_.count(e->kids[0]->text)))
+      (findRexOp(e->kids[0]->text) || rexNames_.count(e->kids[0]->text)))
     return rex(e, scope);
   if (e->isList()) {
     std::vector<const Term*> kids;

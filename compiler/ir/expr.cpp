@@ -28,36 +28,6 @@ constexpr size_t kFlatten = 64;
 constexpr NodeId kTagBool = -2, kTagStr = -3;
 }  // namespace
 
-const char* opName(Op op) {
-  switch (op) {
-    case Op::Const: return "const";
-    case Op::Input: return "input";
-    case Op::Add: return "+";
-    case Op::Sub: return "-";
-    case Op::Neg: return "-";
-    case Op::Mul: return "*";
-    case Op::Abs: return "abs";
-    case Op::Min: return "min";
-    case Op::Max: return "max";
-    case Op::Shl: return "shl";
-    case Op::Shr: return "shr";
-    case Op::BitAnd: return "bitand";
-    case Op::BitOr: return "bitor";
-    case Op::BitXor: return "bitxor";
-    case Op::BitNot: return "bitnot";
-    case Op::Eq: return "=";
-    case Op::Ne: return "/=";
-    case Op::Lt: return "<";
-    case Op::Le: return "<=";
-    case Op::And: return "and";
-    case Op::Or: return "or";
-    case Op::Not: return "not";
-    case Op::Xor: return "xor";
-    case Op::Mux: return "if";
-  }
-  return "?";
-}
-
 ValueType ValueType::range(i128 lo, i128 hi) {
   ValueType t;
   t.kind = VType::Int;
@@ -152,42 +122,7 @@ NodeId ExprDag::constStr(const std::string& s) {
 }
 
 i128 ExprDag::apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& /*resultType*/) {
-  switch (op) {
-    case Op::Const:
-    case Op::Input: return 0;
-    case Op::Add: return a[0] + a[1];
-    case Op::Sub: return a[0] - a[1];
-    case Op::Neg: return -a[0];
-    case Op::Mul: return a[0] * a[1];
-    case Op::Abs: return a[0] < 0 ? -a[0] : a[0];
-    case Op::Min: return std::min(a[0], a[1]);
-    case Op::Max: return std::max(a[0], a[1]);
-    case Op::Shl: return a[0] * pow2(static_cast<int>(k));
-    case Op::Shr: return a[0] >> static_cast<int>(k);  // arithmetic: floor(a / 2^k)
-    case Op::BitAnd: return a[0] & a[1];
-    case Op::BitOr: return a[0] | a[1];
-    case Op::BitXor: return a[0] ^ a[1];
-    case Op::BitNot:
-      // k = 0: the exact -a-1; k = N > 0: 2^N-1-a, the complement within a (uint N)
-      // input's N bits (LANGUAGE.md, `bitnot`).
-      return k > 0 ? pow2(static_cast<int>(k)) - 1 - a[0] : -a[0] - 1;
-    case Op::Eq: return a[0] == a[1];
-    case Op::Ne: return a[0] != a[1];
-    case Op::Lt: return a[0] < a[1];
-    case Op::Le: return a[0] <= a[1];
-    case Op::And:
-      for (i128 v : a)
-        if (!v) return 0;
-      return 1;
-    case Op::Or:
-      for (i128 v : a)
-        if (v) return 1;
-      return 0;
-    case Op::Not: return !a[0];
-    case Op::Xor: return (a[0] != 0) != (a[1] != 0);
-    case Op::Mux: return a[0] ? a[1] : a[2];
-  }
-  return 0;
+  return opInfo(op).eval(a.data(), a.size(), k);
 }
 
 // The node for (not a) if it already exists, without creating it: O(1).

@@ -22,6 +22,7 @@
 
 #include <absl/container/flat_hash_map.h>
 
+#include "ir/ops.h"
 #include "support/int128.h"
 
 namespace gapps {
@@ -29,15 +30,6 @@ namespace gapps {
 using NodeId = int32_t;
 constexpr NodeId kNoNode = -1;
 
-enum class Op {
-  Const, Input,
-  Add, Sub, Neg, Mul, Abs, Min, Max, Shl, Shr,
-  BitAnd, BitOr, BitXor, BitNot,
-  Eq, Ne, Lt, Le,
-  And, Or, Not, Xor,
-  Mux,
-};
-const char* opName(Op op);
 
 enum class VType { Bool, Int, Str };
 
@@ -90,7 +82,8 @@ public:
   const std::string& stringOf(i128 id) const { return strings_[static_cast<size_t>(id)]; }
   size_t stringCount() const { return strings_.size(); }
 
-  // Exact value of op on constant operand values (the evaluator's semantics).
+  // Exact value of op on constant operand values (the evaluator's semantics):
+  // the operator table's evaluation (ops.h).
   static i128 apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& resultType);
 
   // S-expression text of a node, for `gapps reduce` and messages; `inputNames`

@@ -6,6 +6,7 @@
 //                  lowered in turn; expansion depth is limited to kMaxRexDepth
 //   (+ a b c)      -> (+ (+ a b) c), and likewise for * min max bit ops
 //   (> a b)        -> (< b a);  (>= a b) -> (<= b a);  (!= a b) -> (/= a b)
+// The operators, their arities and how their operands are typed: ir/ops.h.
 // Cost: O(size of the term) per distinct term, thanks to the caches.
 #include "reduce/lower_rex.h"
 
@@ -18,15 +19,7 @@ namespace gapps {
 RexLowering::RexLowering(const Module& mod, ExprDag& dag, TermArena& terms, DiagEngine& diags)
     : mod_(mod), dag_(dag), terms_(terms), diags_(diags) {
   for (const InputDecl& in : mod_.inputs) inputNodes_.push_back(dag_.addInput(in.type.valueType()));
-  static const std::pair<const char*, RexOp> kOps[] = {
-      {"+", RexOp::Add},       {"-", RexOp::Sub},        {"*", RexOp::Mul},       {"abs", RexOp::Abs},
-      {"min", RexOp::Min},     {"max", RexOp::Max},      {"bitand", RexOp::BitAnd}, {"bitor", RexOp::BitOr},
-      {"bitxor", RexOp::BitXor}, {"bitnot", RexOp::BitNot}, {"shl", RexOp::Shl},   {"shr", RexOp::Shr},
-      {"=", RexOp::Eq},        {"/=", RexOp::Ne},        {"!=", RexOp::Ne},       {"<", RexOp::Lt},
-      {"<=", RexOp::Le},       {">", RexOp::Gt},         {">=", RexOp::Ge},       {"and", RexOp::And},
-      {"or", RexOp::Or},       {"not", RexOp::Not},      {"xor", RexOp::Xor},     {"if", RexOp::If},
-  };
-  for (const auto& [name, op] : kOps) ops_.emplace(terms_.intern(name), op);
+  for (const RexOpInfo& r : rexOps()) ops_.emplace(terms_.intern(r.name), &r);
   trueName_ = terms_.intern("true");
   falseName_ = terms_.intern("false");
 }
@@ -132,9 +125,10 @@ NodeId RexLowering::lowerUncached(const Term* t) {
   const std::string& op = t->head();
   // By the address of the interned head symbol: O(1), where a chain of string
   // compares costs O(operators) per term.
-  RexOp code = RexOp::Call;
+  const RexOpInfo* info = nullptr;  // nullptr: a defrex call
   if (!t->kids.empty() && t->kids[0]->kind == TermKind::Sym)
-    if (auto it = ops_.find(t->kids[0]->name); it != ops_.end()) code = it->second;
+    if (auto it = ops_.find(t->kids[0]->name); it != ops_.end()) info = it->second;
+  if (!info) return call(t);
   const TermList& k = t->kids;
   size_t argc = k.size() - 1;
   auto ints = [&](size_t from) {
@@ -164,23 +158,14 @@ NodeId RexLowering::lowerUncached(const Term* t) {
     if (dag_.node(other).type.kind == VType::Bool && xt->kind == TermKind::Int && (xt->ival == 0 || xt->ival == 1))
       x = dag_.constBool(xt->ival == 1);
   };
-  switch (code) {
-    case RexOp::Add: {
+  switch (info->form) {
+    case RexForm::IntFold: return fold(info->op, ints(1));  // one operand: itself
+    case RexForm::Minus: {
       auto v = ints(1);
-      return v.size() == 1 ? v[0] : fold(Op::Add, v);
+      return argc == 1 ? make(t, Op::Neg, v) : make(t, info->op, v);
     }
-    case RexOp::Sub: {
-      auto v = ints(1);
-      return argc == 1 ? make(t, Op::Neg, v) : make(t, Op::Sub, v);
-    }
-    case RexOp::Mul: return fold(Op::Mul, ints(1));
-    case RexOp::Abs: return make(t, Op::Abs, ints(1));
-    case RexOp::Min: return fold(Op::Min, ints(1));
-    case RexOp::Max: return fold(Op::Max, ints(1));
-    case RexOp::BitAnd: return fold(Op::BitAnd, ints(1));
-    case RexOp::BitOr: return fold(Op::BitOr, ints(1));
-    case RexOp::BitXor: return fold(Op::BitXor, ints(1));
-    case RexOp::BitNot: {
+    case RexForm::IntOp: return make(t, info->op, ints(1));
+    case RexForm::BitNot: {
       // LANGUAGE.md: the exact -a-1, except of an input declared (uint N), named
       // directly or through a Rex parameter (substituted by now, so the operand
       // term is the input's symbol), where it is 2^N-1-a: the operand's syntax
@@ -192,10 +177,9 @@ NodeId RexLowering::lowerUncached(const Term* t) {
           const TypeSpec& ts = mod_.inputs[static_cast<size_t>(i)].type;
           if (ts.kind == VType::Int && !ts.isSigned) width = ts.width;
         }
-      return make(t, Op::BitNot, v, width);
+      return make(t, info->op, v, width);
     }
-    case RexOp::Shl:
-    case RexOp::Shr: {
+    case RexForm::Shift: {
       NodeId a = lower(k[1]);
       if (!expectKind(k[1], a, VType::Int, "the operand of '{}'", &op)) return kNoNode;
       if (k[2]->kind != TermKind::Int || k[2]->ival < 0 || k[2]->ival > 64) {
@@ -204,15 +188,10 @@ NodeId RexLowering::lowerUncached(const Term* t) {
                      chainNotes());
         return kNoNode;
       }
-      return make(t, code == RexOp::Shl ? Op::Shl : Op::Shr, {a}, static_cast<int>(k[2]->ival));
+      return make(t, info->op, {a}, static_cast<int>(k[2]->ival));
     }
-    case RexOp::Eq:
-    case RexOp::Ne:
-    case RexOp::Lt:
-    case RexOp::Le:
-    case RexOp::Gt:
-    case RexOp::Ge: {
-      const bool ordered = code != RexOp::Eq && code != RexOp::Ne;
+    case RexForm::Compare: {
+      const bool ordered = info->ordered;
       NodeId a = lower(k[1]), b = lower(k[2]);
       if (a == kNoNode || b == kNoNode) return kNoNode;
       coerce(a, k[1], b);
@@ -227,25 +206,16 @@ NodeId RexLowering::lowerUncached(const Term* t) {
                      chainNotes());
         return kNoNode;
       }
-      switch (code) {
-        case RexOp::Eq: return make(t, Op::Eq, {a, b});
-        case RexOp::Ne: return make(t, Op::Ne, {a, b});
-        case RexOp::Lt: return make(t, Op::Lt, {a, b});
-        case RexOp::Le: return make(t, Op::Le, {a, b});
-        case RexOp::Gt: return make(t, Op::Lt, {b, a});
-        default: return make(t, Op::Le, {b, a});
-      }
+      return info->swapped ? make(t, info->op, {b, a}) : make(t, info->op, {a, b});
     }
-    case RexOp::And:
-    case RexOp::Or: {
+    case RexForm::BoolNary: {
       auto v = bools(1);
       for (NodeId n : v)
         if (n == kNoNode) return kNoNode;
-      return code == RexOp::And ? dag_.mkAnd(std::move(v)) : dag_.mkOr(std::move(v));
+      return info->op == Op::And ? dag_.mkAnd(std::move(v)) : dag_.mkOr(std::move(v));
     }
-    case RexOp::Not: return make(t, Op::Not, bools(1));
-    case RexOp::Xor: return make(t, Op::Xor, bools(1));
-    case RexOp::If: {
+    case RexForm::BoolOp: return make(t, info->op, bools(1));
+    case RexForm::If: {
       NodeId c = lowerBool(k[1]);
       NodeId a = lower(k[2]), b = lower(k[3]);
       if (c == kNoNode || a == kNoNode || b == kNoNode) return kNoNode;
@@ -256,9 +226,8 @@ NodeId RexLowering::lowerUncached(const Term* t) {
                      chainNotes());
         return kNoNode;
       }
-      return make(t, Op::Mux, {c, a, b});
+      return make(t, info->op, {c, a, b});
     }
-    case RexOp::Call: break;
   }
   return call(t);
 }

@@ -13,6 +13,7 @@
 
 #include "ir/expr.h"
 #include "ir/module.h"
+#include "ir/ops.h"
 
 namespace gapps {
 
@@ -34,10 +35,6 @@ private:
   std::string typeName(NodeId n) const;
   bool expectKind(const Term* at, NodeId n, VType kind, const char* what, const std::string* op = nullptr);
 
-  // The built-in operators, by their interned names (the head symbol's address).
-  enum class RexOp { Add, Sub, Mul, Abs, Min, Max, BitAnd, BitOr, BitXor, BitNot, Shl, Shr,
-                     Eq, Ne, Lt, Le, Gt, Ge, And, Or, Not, Xor, If, Call };
-
   const Module& mod_;
   ExprDag& dag_;
   TermArena& terms_;
@@ -55,7 +52,8 @@ private:
   };
   std::vector<Call> calls_;
   std::vector<std::pair<Loc, std::string>> chainNotes(size_t last = SIZE_MAX) const;
-  absl::flat_hash_map<const std::string*, RexOp> ops_;
+  // The built-in operators (ir/ops.h), by their interned names (the head symbol's address).
+  absl::flat_hash_map<const std::string*, const RexOpInfo*> ops_;
   const std::string* trueName_ = nullptr;
   const std::string* falseName_ = nullptr;
   int nesting_ = 0;  // lower() calls in progress

@@ -12,6 +12,7 @@
 
 #include "pipeline/compile.h"
 #include "ir/eval.h"
+#include "ir/ops.h"
 #include "gen.h"
 
 using namespace gapps;
@@ -100,6 +101,33 @@ TEST(EvalFast, BooleanOperationsAgreeWithApply) {
       if (n == 2) expectSame(Op::Xor, a, 0, b);
       if (n == 3) expectSame(Op::Mux, a, 0, b);
     }
+}
+
+// The operator table (ir/ops.h) that apply evaluates by: opInfo finds each
+// Op's own row, every Rex operator is found by its name, and the DAG operator
+// it lowers to takes the operand count its form makes.
+TEST(EvalFast, OperatorTableRowsAgree) {
+  for (int i = 0; i <= static_cast<int>(Op::Mux); ++i) {
+    const Op op = static_cast<Op>(i);
+    EXPECT_EQ(static_cast<int>(opInfo(op).op), i) << opName(op);
+  }
+  for (const RexOpInfo& r : rexOps()) {
+    ASSERT_EQ(findRexOp(r.name), &r) << r.name;
+    const int arity = opInfo(r.op).arity;
+    switch (r.form) {
+      case RexForm::IntFold: EXPECT_EQ(arity, 2) << r.name; break;
+      case RexForm::Minus: EXPECT_EQ(r.op, Op::Sub) << r.name; break;
+      case RexForm::Shift:
+        EXPECT_EQ(arity, 1) << r.name;
+        EXPECT_EQ(r.minArgs, 2) << r.name;
+        break;
+      case RexForm::BoolNary: EXPECT_EQ(arity, -1) << r.name; break;
+      default:
+        EXPECT_EQ(arity, r.minArgs) << r.name;
+        EXPECT_EQ(r.maxArgs, r.minArgs) << r.name;
+    }
+  }
+  EXPECT_EQ(findRexOp("no-such-operator"), nullptr);
 }
 
 TEST(EvalFast, InputReadsItsIndex) {
