@@ -28,36 +28,6 @@ constexpr size_t kFlatten = 64;
 constexpr NodeId kTagBool = -2, kTagStr = -3;
 }  // namespace
 
-const char* opName(Op op) {
-  switch (op) {
-    case Op::Const: return "const";
-    case Op::Input: return "input";
-    case Op::Add: return "+";
-    case Op::Sub: return "-";
-    case Op::Neg: return "-";
-    case Op::Mul: return "*";
-    case Op::Abs: return "abs";
-    case Op::Min: return "min";
-    case Op::Max: return "max";
-    case Op::Shl: return "shl";
-    case Op::Shr: return "shr";
-    case Op::BitAnd: return "bitand";
-    case Op::BitOr: return "bitor";
-    case Op::BitXor: return "bitxor";
-    case Op::BitNot: return "bitnot";
-    case Op::Eq: return "=";
-    case Op::Ne: return "/=";
-    case Op::Lt: return "<";
-    case Op::Le: return "<=";
-    case Op::And: return "and";
-    case Op::Or: return "or";
-    case Op::Not: return "not";
-    case Op::Xor: return "xor";
-    case Op::Mux: return "if";
-  }
-  return "?";
-}
-
 ValueType ValueType::range(i128 lo, i128 hi) {
   ValueType t;
   t.kind = VType::Int;
@@ -81,9 +51,8 @@ size_t ExprDag::KeyHash::operator()(const KeyView& k) const {
   for (size_t i = 0; i < k.n; ++i) h ^= static_cast<uint64_t>(k.args[i]) + 0x9e3779b9 + (h << 6) + (h >> 2);
   // The combine above leaves the high bits poorly mixed for small, sequential
   // operand ids, and absl's table takes the slot from the high bits and the
-  // control byte from the low 7: without a final mix, probes grew with the table
-  // (intern's instructions per node 2.8x from 10,000 to 100,000 pairs of a wide
-  // program). murmur3's 64-bit finalizer, O(1).
+  // control byte from the low 7: without a final mix, probes grow with the table
+  // (bench/results/history.md). murmur3's 64-bit finalizer, O(1).
   h ^= h >> 33;
   h *= 0xff51afd7ed558ccdULL;
   h ^= h >> 33;
@@ -152,44 +121,8 @@ NodeId ExprDag::constStr(const std::string& s) {
   return intern(Node{Op::Const, ValueType::string(), {}, id});
 }
 
-i128 ExprDag::apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& /*resultType*/,
-                    const std::vector<ValueType>& /*argTypes*/) {
-  switch (op) {
-    case Op::Const:
-    case Op::Input: return 0;
-    case Op::Add: return a[0] + a[1];
-    case Op::Sub: return a[0] - a[1];
-    case Op::Neg: return -a[0];
-    case Op::Mul: return a[0] * a[1];
-    case Op::Abs: return a[0] < 0 ? -a[0] : a[0];
-    case Op::Min: return std::min(a[0], a[1]);
-    case Op::Max: return std::max(a[0], a[1]);
-    case Op::Shl: return a[0] * pow2(static_cast<int>(k));
-    case Op::Shr: return a[0] >> static_cast<int>(k);  // arithmetic: floor(a / 2^k)
-    case Op::BitAnd: return a[0] & a[1];
-    case Op::BitOr: return a[0] | a[1];
-    case Op::BitXor: return a[0] ^ a[1];
-    case Op::BitNot:
-      // k = 0: the exact -a-1; k = N > 0: 2^N-1-a, the complement within a (uint N)
-      // input's N bits (LANGUAGE.md, `bitnot`).
-      return k > 0 ? pow2(static_cast<int>(k)) - 1 - a[0] : -a[0] - 1;
-    case Op::Eq: return a[0] == a[1];
-    case Op::Ne: return a[0] != a[1];
-    case Op::Lt: return a[0] < a[1];
-    case Op::Le: return a[0] <= a[1];
-    case Op::And:
-      for (i128 v : a)
-        if (!v) return 0;
-      return 1;
-    case Op::Or:
-      for (i128 v : a)
-        if (v) return 1;
-      return 0;
-    case Op::Not: return !a[0];
-    case Op::Xor: return (a[0] != 0) != (a[1] != 0);
-    case Op::Mux: return a[0] ? a[1] : a[2];
-  }
-  return 0;
+i128 ExprDag::apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& /*resultType*/) {
+  return opInfo(op).eval(a.data(), a.size(), k);
 }
 
 // The node for (not a) if it already exists, without creating it: O(1).
@@ -418,7 +351,7 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
   if (allConst) {
     std::vector<i128> v;
     for (NodeId a : args) v.push_back(nodes_[a].value);
-    i128 r = apply(op, v, k, rt, t);
+    i128 r = apply(op, v, k, rt);
     if (rt.kind == VType::Bool) return constBool(r != 0);
     if (rt.kind == VType::Str) return intern(Node{Op::Const, ValueType::string(), {}, r});
     return constInt(r);

@@ -22,6 +22,7 @@
 
 #include <absl/container/flat_hash_map.h>
 
+#include "ir/ops.h"
 #include "support/int128.h"
 
 namespace gapps {
@@ -29,15 +30,6 @@ namespace gapps {
 using NodeId = int32_t;
 constexpr NodeId kNoNode = -1;
 
-enum class Op {
-  Const, Input,
-  Add, Sub, Neg, Mul, Abs, Min, Max, Shl, Shr,
-  BitAnd, BitOr, BitXor, BitNot,
-  Eq, Ne, Lt, Le,
-  And, Or, Not, Xor,
-  Mux,
-};
-const char* opName(Op op);
 
 enum class VType { Bool, Int, Str };
 
@@ -68,7 +60,6 @@ public:
   NodeId constBool(bool b);
   NodeId constStr(const std::string& s);
   NodeId trueNode() { return constBool(true); }
-  NodeId falseNode() { return constBool(false); }
 
   // Builds (or finds) op(args); `k` is the shift of Shl/Shr. On a width or type
   // error returns kNoNode and sets *err (type errors are the caller's to find
@@ -91,9 +82,9 @@ public:
   const std::string& stringOf(i128 id) const { return strings_[static_cast<size_t>(id)]; }
   size_t stringCount() const { return strings_.size(); }
 
-  // Exact value of op on constant operand values (the evaluator's semantics).
-  static i128 apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& resultType,
-                    const std::vector<ValueType>& argTypes);
+  // Exact value of op on constant operand values (the evaluator's semantics):
+  // the operator table's evaluation (ops.h).
+  static i128 apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& resultType);
 
   // S-expression text of a node, for `gapps reduce` and messages; `inputNames`
   // names Input nodes.

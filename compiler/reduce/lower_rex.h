@@ -13,6 +13,7 @@
 
 #include "ir/expr.h"
 #include "ir/module.h"
+#include "ir/ops.h"
 
 namespace gapps {
 
@@ -26,8 +27,6 @@ public:
   NodeId lowerBool(const Term* t);
   // The earliest source location of each string literal (for the field string tables).
   const std::unordered_map<std::string, Loc>& stringLocs() const { return stringLocs_; }
-  // The Input node of input i.
-  NodeId inputNode(size_t i) const { return inputNodes_[i]; }
 
 private:
   NodeId lowerUncached(const Term* t);
@@ -35,10 +34,6 @@ private:
   NodeId make(const Term* at, Op op, std::vector<NodeId> args, int k = 0);
   std::string typeName(NodeId n) const;
   bool expectKind(const Term* at, NodeId n, VType kind, const char* what, const std::string* op = nullptr);
-
-  // The built-in operators, by their interned names (the head symbol's address).
-  enum class RexOp { Add, Sub, Mul, Abs, Min, Max, BitAnd, BitOr, BitXor, BitNot, Shl, Shr,
-                     Eq, Ne, Lt, Le, Gt, Ge, And, Or, Not, Xor, If, Call };
 
   const Module& mod_;
   ExprDag& dag_;
@@ -49,15 +44,16 @@ private:
   absl::flat_hash_map<const Term*, NodeId, TermHash, TermEq> byValue_;
   std::unordered_map<std::string, Loc> stringLocs_;
   // The defrex expansions in progress, outermost first. Their notes are made
-  // only for a message: formatting every call's text as it was expanded was a
-  // tenth of a reduction with many defrex calls.
+  // only for a message: formatting every call's text as it was expanded would
+  // cost O(size of the call) per expansion.
   struct Call {
     const Term* call;
     const RexDef* def;
   };
   std::vector<Call> calls_;
   std::vector<std::pair<Loc, std::string>> chainNotes(size_t last = SIZE_MAX) const;
-  absl::flat_hash_map<const std::string*, RexOp> ops_;
+  // The built-in operators (ir/ops.h), by their interned names (the head symbol's address).
+  absl::flat_hash_map<const std::string*, const RexOpInfo*> ops_;
   const std::string* trueName_ = nullptr;
   const std::string* falseName_ = nullptr;
   int nesting_ = 0;  // lower() calls in progress
