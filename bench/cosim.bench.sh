@@ -8,7 +8,6 @@
 #   - the Verilator model alone (`--only model`): the same vectors and cycles,
 #     no evaluator;
 #   - the reference evaluator alone (`--only evaluator`): the same vectors, no model;
-# the loop again with --threads 2 (the evaluator's work shared by two threads);
 # each the median of 3 runs, in vectors per second of the harness's own timing
 # (the loop only: no compile, no model start). Also the cost of a model build
 # (Verilator's runtime already cached) and the start of a cached run.
@@ -64,15 +63,14 @@ for spec in "diff_drive|$root/rules/diff_drive.gapps|1000000" "bench-rules-1000|
   "$gapps" cosim "$file" --selector log --cache-dir "$cache" --vectors 1 --no-progress >/dev/null 2>&1
   t2=$(now)
   loop=$(median3 "$file" --vectors "$n")
-  loop2=$(median3 "$file" --vectors "$n" --threads 2)
   model=$(median3 "$file" --vectors "$n" --only model)
   evalr=$(median3 "$file" --vectors "$n" --only evaluator)
-  rows+=$(awk -v name="$name" -v pairs="$pairs" -v n="$n" -v loop="$loop" -v loop2="$loop2" -v model="$model" \
+  rows+=$(awk -v name="$name" -v pairs="$pairs" -v n="$n" -v loop="$loop" -v model="$model" \
     -v ev="$evalr" -v b="$(echo "$t1 - $t0" | bc)" -v s="$(echo "$t2 - $t1" | bc)" 'BEGIN {
-      printf "| %s | %s | %d | %d (%.0f%%) | %d (%.0f%%) | %d | %d (%.0f%%) | %.1f s | %.2f s |\n",
-        name, pairs, n, loop, 100 * loop / model, loop2, 100 * loop2 / model, model, ev, 100 * ev / model, b, s }')
+      printf "| %s | %s | %d | %d (%.0f%%) | %d | %d (%.0f%%) | %.1f s | %.2f s |\n",
+        name, pairs, n, loop, 100 * loop / model, model, ev, 100 * ev / model, b, s }')
   rows+=$'\n'
-  notes+="$name $loop $model $evalr $loop2"$'\n'
+  notes+="$name $loop $model $evalr"$'\n'
 done
 
 {
@@ -82,15 +80,14 @@ done
   echo
   echo "Measured with a load average of $(cut -d' ' -f1 /proc/loadavg) on $(nproc) cores: the machine is shared, so the ratios, measured side by side, are the figures to trust. Percentages are of the model alone."
   echo
-  echo "| program | pairs | vectors | loop | loop, \`--threads 2\` | model alone | evaluator alone | build | start |"
-  echo "|---|---:|---:|---:|---:|---:|---:|---:|---:|"
+  echo "| program | pairs | vectors | loop | model alone | evaluator alone | build | start |"
+  echo "|---|---:|---:|---:|---:|---:|---:|---:|"
   printf '%s' "$rows"
   echo
   printf '%s' "$notes" | awk '{
       pct = 100 * $2 / $3
-      pct2 = 100 * $5 / $3
-      verdict = pct >= 30 ? "meets" : pct2 >= 30 ? "meets only with two threads" : "misses"
-      printf "- %s: the loop keeps %.0f%% of the bare model'"'"'s speed (%.0f%% with two threads) and %s the 30%% goal; the evaluator alone runs at %.0f%% of the model.\n", $1, pct, 100 * $5 / $3, verdict, 100 * $4 / $3 }'
-  echo "- Where the time goes: the loop costs about the sum of the model and the evaluator, plus the vector generation both include. The reference evaluator (compiler/eval.h) runs compiled steps, the common operations inline, and per vector computes only the conditions of the pairs in order up to the first true one and that pair's action, so its work depends on where the first true pair lies, not on the whole program; the *evaluator alone* column says whether it or the model bounds the loop. \`--threads 2\` moves the evaluator to a second thread: on a shared 2-core machine, with the evaluator this cheap, handing batches between threads can cost as much as it saves."
+      verdict = pct >= 30 ? "meets" : "misses"
+      printf "- %s: the loop keeps %.0f%% of the bare model'"'"'s speed and %s the 30%% goal; the evaluator alone runs at %.0f%% of the model.\n", $1, pct, verdict, 100 * $4 / $3 }'
+  echo "- Where the time goes: the loop costs about the sum of the model and the evaluator, plus the vector generation both include. The reference evaluator (compiler/ir/eval.h) runs compiled steps, the common operations inline, and per vector computes only the conditions of the pairs in order up to the first true one and that pair's action, so its work depends on where the first true pair lies, not on the whole program; the *evaluator alone* column says whether it or the model bounds the loop. One thread does both: a second thread for the evaluator, tried before, cost about what it saved on two shared cores (bench/results/history.md)."
 }  >"$out"
 echo "cosim.bench: wrote $out" >&2

@@ -48,7 +48,7 @@ gapps_library(gapps_verilog
   PUBLIC gapps_ir
   PRIVATE nlohmann_json::nlohmann_json)
 gapps_library(gapps_eda
-  SOURCES eda/eda.cpp eda/board.cpp eda/synth.cpp eda/equiv.cpp
+  SOURCES eda/eda.cpp eda/board.cpp eda/synth.cpp eda/synth_wrapper.cpp eda/synth_report.cpp eda/longest_path.cpp eda/equiv.cpp
   PUBLIC gapps_support gapps_verilog
   PRIVATE nlohmann_json::nlohmann_json)
 gapps_library(gapps_pipeline

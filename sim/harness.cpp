@@ -9,7 +9,7 @@
 //   HARNESS FILE [--max-depth D --max-pairs P --strict]   compile options, as gapps
 //           [--optimize]
 //           [--vectors N] [--seed S] [--vcd F] [--show K]
-//           [--reset-every R] [--only model|evaluator] [--threads T] [--no-progress]
+//           [--reset-every R] [--only model|evaluator] [--no-progress]
 //
 // With --optimize the model is the circuit of the -O program (optimize.h): the
 // harness optimises FILE's program again, to check the model against it (pair
@@ -35,8 +35,7 @@
 // pair and that pair's action (eval.h), it is not the slower side
 // (bench/results/cosim.md), so a second thread for it would not pay: on two
 // shared cores it made the loop slower (handing batches over costs about what it
-// saves). --threads is still accepted, so that existing command lines run, and
-// has no effect.
+// saves).
 //
 // `--only model` and `--only evaluator` run one side of the same loop alone, for
 // the benchmark (bench/cosim.bench.sh): the vectors are generated in all three
@@ -77,7 +76,6 @@ struct Options {
   uint64_t resetEvery = 1000;
   std::string only;
   bool noProgress = false;
-  int threads = 1;  // accepted, without effect (see the banner)
 };
 
 // The outputs of one cycle as raw bits: fields, then error.
@@ -455,8 +453,6 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
   app.add_option("--only", o.only, "run one side alone and report its speed: model or evaluator")
       ->check(CLI::IsMember({"model", "evaluator"}));
   app.add_flag("--no-progress", o.noProgress, "no progress lines on stderr");
-  app.add_option("--threads", o.threads, "accepted for older command lines; no effect: one thread does the work")
-      ->check(CLI::Range(1, 64));
   if (auto rc = parseCommandLine(app, argc, argv)) return *rc;
   // With --optimize the model is checked against the -O program and driven
   // against the evaluator of the original: -O must not change what the

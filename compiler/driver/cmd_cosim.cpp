@@ -39,7 +39,6 @@ struct CosimOptions {
   std::string cacheDir;
   int show = 5;
   int jobs = 2;
-  int threads = 1;
   bool rebuild = false;
   bool noProgress = false;
   bool optimize = false;
@@ -188,10 +187,6 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
       argv.push_back(o.only);
     }
     if (o.noProgress) argv.push_back("--no-progress");
-    if (o.threads > 1) {
-      argv.push_back("--threads");
-      argv.push_back(std::to_string(o.threads));
-    }
     std::cout << std::flush;
     int rc = runHarness(argv);
     worst = std::max(worst, rc);
@@ -224,9 +219,6 @@ void registerCosim(CLI::App& app, int& exitCode) {
                   "where built models are kept (default $GAPPS_CACHE_DIR, else ~/.cache/gapps/cosim)");
   sub->add_option("--show", o->show, "mismatches printed in full (default 5)")->check(CLI::Range(0, 1000000));
   sub->add_option("--jobs", o->jobs, "parallel compile jobs of a model build (default 2)")->check(CLI::Range(1, 64));
-  sub->add_option("--threads", o->threads,
-                  "threads computing the vectors and the evaluator's results; the model runs on one (default 1)")
-      ->check(CLI::Range(1, 64));
   sub->add_flag("--rebuild", o->rebuild, "build the model again even if it is cached");
   sub->add_flag("--no-progress", o->noProgress, "no progress lines on stderr");
   sub->add_flag("-O,--optimize", o->optimize,
