@@ -31,6 +31,8 @@
 #include <utility>
 #include <vector>
 
+#include "sim/glue.h"
+
 namespace gapps::sim {
 
 struct ModelRequest {
@@ -49,6 +51,21 @@ struct ModelRequest {
   std::vector<std::pair<std::string, std::string>> extraSources;
   std::vector<std::string> keyFiles;
 };
+
+// A request for the model of `verilog` with the wrapper and glue of `src`; the
+// caller sets the cache options and the rest.
+inline ModelRequest requestFor(const std::string& module, const std::string& label, const std::string& verilog,
+                               const ModelSources& src) {
+  ModelRequest r;
+  r.module = module;
+  r.label = label;
+  r.verilog = verilog;
+  r.wrapperModule = src.wrapperModule;
+  r.wrapper = src.wrapper;
+  r.glue = src.glue;
+  r.config = src.config;
+  return r;
+}
 
 // The cache directory to use: `requested` if given, else the default above.
 std::string cosimCacheDir(const std::string& requested);

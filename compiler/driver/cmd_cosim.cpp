@@ -145,14 +145,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     go.toolVersion = kVersion;
     sim::ModelSources src = sim::generateModelSources(design, names, go);
 
-    sim::ModelRequest req;
-    req.module = names.module;
-    req.label = sel == "given" ? o.verilog : sel + " selector";
-    req.verilog = verilog;
-    req.wrapperModule = src.wrapperModule;
-    req.wrapper = src.wrapper;
-    req.glue = src.glue;
-    req.config = src.config;
+    sim::ModelRequest req = sim::requestFor(names.module, sel == "given" ? o.verilog : sel + " selector", verilog, src);
     req.trace = !o.vcd.empty();
     req.givenVerilog = sel == "given";
     req.rebuild = o.rebuild;
