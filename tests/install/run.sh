@@ -27,7 +27,10 @@ mkdir -p "$copy" "$work" "$home"
 # The tracked files as they are in the working tree (what a checkout would hold).
 git -C "$src" rev-parse --git-dir >/dev/null 2>&1 || fail "$src is not a git checkout: no list of tracked files"
 git -C "$src" ls-files -z | tar -C "$src" --null -T - -cf - | tar -C "$copy" -xf -
-cmake -S "$copy" -B "$copy/build" -DCMAKE_BUILD_TYPE=Release -DBUILD_TESTING=OFF \
+# CMAKE_BUILD_TYPE=None (no optimisation flags): the copy is built to show what
+# an installation holds and finds, not how fast it runs, and unoptimised it
+# compiles in about half the time of Release, the bulk of this test's cost.
+cmake -S "$copy" -B "$copy/build" -DCMAKE_BUILD_TYPE=None -DBUILD_TESTING=OFF \
   -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON >"$tmp/configure.log" 2>&1 ||
   { tail -30 "$tmp/configure.log"; fail "configure"; }
 cmake --build "$copy/build" -j2 --target gapps >"$tmp/build.log" 2>&1 || { tail -30 "$tmp/build.log"; fail "build"; }
