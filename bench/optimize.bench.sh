@@ -3,7 +3,7 @@
 #
 # For every rules/*.gapps: `gapps synth` on the generic target with the log
 # selector, without and with -O (the pairs `gapps check` proves dead and the
-# conjuncts it proves implied dropped, compiler/optimize.h); the core's pairs,
+# conjuncts it proves implied dropped, compiler/analysis/optimize.h); the core's pairs,
 # cells and logic depth before and after, from the JSON reports. The figures
 # are yosys's counts, not timings, so they do not depend on the machine's load.
 # The JSON reports stay in bench/results/optimize/. Cost: about 2 s per example.

@@ -1,5 +1,5 @@
 // The co-simulation harness: a Verilated model of an emitted circuit driven
-// cycle by cycle against the reference evaluator (compiler/eval.h).
+// cycle by cycle against the reference evaluator (compiler/ir/eval.h).
 //
 // It is the shared library every model `gapps cosim` builds links (the glue's
 // main() calls harnessMain), and it compiles the .gapps file itself, so the
@@ -48,7 +48,7 @@
 #include <cstdio>
 #include <iostream>
 
-#include "pipeline/pipeline.h"
+#include "sim/harness_program.h"
 #include "ir/eval.h"
 #include "sim/hash.h"
 #include "sim/model.h"
@@ -64,10 +64,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct Options {
-  std::string file;
-  int maxDepth = 256;
-  size_t maxPairs = 1000000;
-  bool strict = false;
+  HarnessProgram program;  // FILE and its compile options
   bool optimize = false;
   uint64_t vectors = 100000;
   uint64_t seed = 1;
@@ -439,10 +436,7 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
   CLI::App app{fmt::format("gapps co-simulation harness for '{}' ({}): the Verilated circuit against the "
                            "reference evaluator; run by `gapps cosim`",
                            info.module, info.selector)};
-  app.add_option("FILE", o.file, "the .gapps program the model was built from")->required();
-  app.add_option("--max-depth", o.maxDepth, "as for gapps (default 256)");
-  app.add_option("--max-pairs", o.maxPairs, "as for gapps (default 1000000)");
-  app.add_flag("--strict", o.strict, "as for gapps");
+  addProgramOptions(app, o.program);
   app.add_flag("--optimize", o.optimize,
                "the model is the circuit of the -O program; the evaluator still runs the unoptimised one");
   app.add_option("--vectors", o.vectors, "input vectors to drive (default 100000)");
@@ -457,23 +451,15 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
   // With --optimize the model is checked against the -O program and driven
   // against the evaluator of the original: -O must not change what the
   // circuit computes. Cost: the solver queries of -O once more (optimize.h).
-  PipelineOptions po;
-  po.compile.reduce.maxDepth = o.maxDepth;
-  po.compile.reduce.maxPairs = o.maxPairs;
-  po.compile.strict = o.strict;
-  po.optimize = o.optimize;
-  CompiledProgram c = compileProgram(o.file, po);
-  if (!c.ok()) {
-    std::cerr << c.compilation->diags.render();
-    return 1;
-  }
+  CompiledProgram c = compileHarnessProgram(o.program, o.optimize);
+  if (!c.ok()) return 1;
   std::vector<int> circuitPair;
   if (c.isOptimized())
     for (size_t k = 0; k < c.optimizeReport.newIndex.size(); ++k)
       if (c.optimizeReport.newIndex[k] >= 0) circuitPair.push_back(static_cast<int>(k));
   std::string err = checkModel(info, c);
   if (!err.empty()) {
-    std::cerr << fmt::format("gapps cosim: error: {}: {}\n", o.file, err);
+    std::cerr << fmt::format("gapps cosim: error: {}: {}\n", o.program.file, err);
     return 1;
   }
   if (!o.vcd.empty() && !info.trace) {

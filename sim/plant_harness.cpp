@@ -35,7 +35,7 @@
 #include <stdexcept>
 
 #include "support/cli_parse.h"
-#include "pipeline/compile.h"
+#include "sim/harness_program.h"
 #include "ir/eval.h"
 #include "support/output.h"
 #include "sim/vectors.h"
@@ -47,10 +47,7 @@ namespace gapps::sim {
 namespace {
 
 struct Options {
-  std::string file;
-  int maxDepth = 256;
-  size_t maxPairs = 1000000;
-  bool strict = false;
+  HarnessProgram program;  // FILE and its compile options
   int start = -1;
   uint64_t steps = 3000;
   std::string trace, svg;
@@ -426,32 +423,22 @@ int plantHarnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory 
   CLI::App app{fmt::format("gapps closed-loop harness for '{}' ({}): the Verilated circuit driving a plant, checked "
                            "against the reference evaluator; run by `gapps cosim --plant`",
                            info.module, info.selector)};
-  app.add_option("FILE", o.file, "the .gapps program the model was built from")->required();
-  app.add_option("--max-depth", o.maxDepth, "as for gapps (default 256)");
-  app.add_option("--max-pairs", o.maxPairs, "as for gapps (default 1000000)");
-  app.add_flag("--strict", o.strict, "as for gapps");
+  addProgramOptions(app, o.program);
   app.add_option("--start", o.start, "run only this start pose (default: all)")->check(CLI::NonNegativeNumber);
   app.add_option("--steps", o.steps, "control steps per start pose before giving up (default 3000)")
       ->check(CLI::Range(static_cast<uint64_t>(1), static_cast<uint64_t>(100000000)));
   app.add_option("--trace", o.trace, "write the trajectory as CSV");
   app.add_option("--svg", o.svg, "write the trajectory as an SVG picture");
   if (auto rc = parseCommandLine(app, argc, argv)) return *rc;
-  CompileOptions co;
-  co.reduce.maxDepth = o.maxDepth;
-  co.reduce.maxPairs = o.maxPairs;
-  co.strict = o.strict;
-  auto c = compileFile(o.file, co);
-  if (!c->ok()) {
-    std::cerr << c->diags.render();
-    return 1;
-  }
-  const Program& p = *c->program;
+  CompiledProgram c = compileHarnessProgram(o.program);
+  if (!c.ok()) return 1;
+  const Program& p = c.design();
   std::vector<Diagnostic> errs;
-  VerilogNames names = assignVerilogNames(p, c->sources, &errs);
+  VerilogNames names = assignVerilogNames(p, c.sources(), &errs);
   if (!errs.empty() || names.module != info.module || static_cast<size_t>(info.inputCount) != p.inputs().size() ||
       static_cast<size_t>(info.fieldCount) != p.fields().size() ||
       static_cast<size_t>(info.pairCount) != p.pairs.size()) {
-    std::cerr << fmt::format("gapps cosim: error: {}: the model was not built from this program\n", o.file);
+    std::cerr << fmt::format("gapps cosim: error: {}: the model was not built from this program\n", o.program.file);
     return 1;
   }
   std::unique_ptr<Plant> plant;
@@ -462,7 +449,7 @@ int plantHarnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory 
     return 1;
   }
   std::unique_ptr<Model> m = make();
-  PlantHarness h(o, info, p, c->sources);
+  PlantHarness h(o, info, p, c.sources());
   return h.run(*m, *plant);
 }
 

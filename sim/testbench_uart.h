@@ -4,7 +4,7 @@
 //
 // Each row of the vector file is one vector: the input register bytes in the
 // order a 'U' frame sends them, then the output register bytes a read of the
-// output region must return (verilog_uart.h), byte 0 first. The bench drives
+// output region must return (verilog/uart.h), byte 0 first. The bench drives
 // rx bit by bit (a 'U' frame per row, then an 'R' frame of the outputs), decodes
 // tx in a process of its own, checks the ACKs, the bytes read and the error pin,
 // prints the first mismatches, then `N vectors, M mismatches` and PASS or FAIL.

@@ -37,7 +37,7 @@
 #include <iostream>
 
 #include "support/cli_parse.h"
-#include "pipeline/compile.h"
+#include "sim/harness_program.h"
 #include "ir/eval.h"
 #include "sim/uart_model.h"
 #include "sim/vectors.h"
@@ -50,10 +50,7 @@ namespace gapps::sim {
 namespace {
 
 struct Options {
-  std::string file;
-  int maxDepth = 256;
-  size_t maxPairs = 1000000;
-  bool strict = false;
+  HarnessProgram program;  // FILE and its compile options
   uint64_t vectors = 1000;
   uint64_t seed = 1;
   int show = 5;
@@ -384,10 +381,7 @@ int uartHarnessMain(int argc, char** argv, const UartModelInfo& info, UartModelF
   CLI::App app{fmt::format("gapps serial-interface harness for '{}': the Verilated {} driven bit by bit against the "
                            "reference evaluator; run by `gapps cosim --interface uart`",
                            info.module, info.top)};
-  app.add_option("FILE", o.file, "the .gapps program the model was built from")->required();
-  app.add_option("--max-depth", o.maxDepth, "as for gapps (default 256)");
-  app.add_option("--max-pairs", o.maxPairs, "as for gapps (default 1000000)");
-  app.add_flag("--strict", o.strict, "as for gapps");
+  addProgramOptions(app, o.program);
   app.add_option("--vectors", o.vectors, "input vectors (default 1000)");
   app.add_option("--seed", o.seed, "seed of the random vectors (default 1)");
   app.add_option("--show", o.show, "mismatches printed in full (default 5)");
@@ -404,26 +398,19 @@ int uartHarnessMain(int argc, char** argv, const UartModelInfo& info, UartModelF
     std::cerr << "gapps cosim: error: " << e << "\n";
     return 2;
   }
-  CompileOptions co;
-  co.reduce.maxDepth = o.maxDepth;
-  co.reduce.maxPairs = o.maxPairs;
-  co.strict = o.strict;
-  auto c = compileFile(o.file, co);
-  if (!c->ok()) {
-    std::cerr << c->diags.render();
-    return 1;
-  }
+  CompiledProgram c = compileHarnessProgram(o.program);
+  if (!c.ok()) return 1;
   std::vector<Diagnostic> errs;
-  VerilogNames names = assignVerilogNames(*c->program, c->sources, &errs);
+  VerilogNames names = assignVerilogNames(c.design(), c.sources(), &errs);
   UartRegisterMap map;
-  std::string err = errs.empty() ? uartRegisterMap(*c->program, names, map) : "the program's names are not Verilog";
+  std::string err = errs.empty() ? uartRegisterMap(c.design(), names, map) : "the program's names are not Verilog";
   if (!err.empty() || names.module != info.module) {
-    std::cerr << fmt::format("gapps cosim: error: {}: {}\n", o.file,
+    std::cerr << fmt::format("gapps cosim: error: {}: {}\n", o.program.file,
                              err.empty() ? "the model was not built from this program" : err);
     return 1;
   }
   std::unique_ptr<UartModel> m = make();
-  UartHarness h(o, info, *c->program, map, cpb);
+  UartHarness h(o, info, c.design(), map, cpb);
   return h.run(*m);
 }
 

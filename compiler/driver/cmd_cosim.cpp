@@ -148,28 +148,11 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     sim::ModelRequest req = sim::requestFor(names.module, sel == "given" ? o.verilog : sel + " selector", verilog, src);
     req.trace = !o.vcd.empty();
     req.givenVerilog = sel == "given";
-    req.rebuild = o.rebuild;
-    req.jobs = o.jobs;
-    req.cacheDir = o.cacheDir;
-    std::string err;
-    std::string harness = sim::ensureModel(req, &err);
-    if (harness.empty()) {
-      std::cerr << "gapps cosim: error: " << err << "\n";
-      return 1;
-    }
-    std::vector<std::string> argv = {harness,
-                                     o.common.file,
-                                     "--max-depth",
-                                     std::to_string(o.common.maxDepth),
-                                     "--max-pairs",
-                                     std::to_string(o.common.maxPairs),
-                                     "--vectors",
-                                     std::to_string(o.vectors),
-                                     "--seed",
-                                     std::to_string(o.seed),
-                                     "--show",
-                                     std::to_string(o.show)};
-    if (o.common.strict) argv.push_back("--strict");
+    std::string harness = buildModel(req, o.cacheDir, o.jobs, o.rebuild);
+    if (harness.empty()) return 1;
+    std::vector<std::string> argv = compileArgs(harness, o.common);
+    argv.insert(argv.end(), {"--vectors", std::to_string(o.vectors), "--seed", std::to_string(o.seed), "--show",
+                             std::to_string(o.show)});
     if (o.optimize) argv.push_back("--optimize");
     if (!o.vcd.empty()) {
       argv.push_back("--vcd");

@@ -53,6 +53,8 @@ bool compileAndEmit(const CommonOptions& co, const std::string& selector, Compil
   return true;
 }
 
+}  // namespace
+
 std::vector<std::string> compileArgs(const std::string& harness, const CommonOptions& co) {
   std::vector<std::string> argv = {harness, co.file, "--max-depth", std::to_string(co.maxDepth), "--max-pairs",
                                    std::to_string(co.maxPairs)};
@@ -60,7 +62,15 @@ std::vector<std::string> compileArgs(const std::string& harness, const CommonOpt
   return argv;
 }
 
-}  // namespace
+std::string buildModel(sim::ModelRequest req, const std::string& cacheDir, int jobs, bool rebuild) {
+  req.cacheDir = cacheDir;
+  req.jobs = jobs;
+  req.rebuild = rebuild;
+  std::string err;
+  std::string harness = sim::ensureModel(req, &err);
+  if (harness.empty()) std::cerr << "gapps cosim: error: " << err << "\n";
+  return harness;
+}
 
 int runClosedLoop(const CommonOptions& co, const LoopOptions& l, const ModelBuildOptions& b) {
   bool ok = false;
@@ -80,19 +90,12 @@ int runClosedLoop(const CommonOptions& co, const LoopOptions& l, const ModelBuil
   go.plant = true;
   sim::ModelSources src = sim::generateModelSources(c.design(), names, go);
   sim::ModelRequest req = sim::requestFor(names.module, b.selector + " selector, plant " + l.plant, verilog, src);
-  req.rebuild = b.rebuild;
-  req.jobs = b.jobs;
-  req.cacheDir = b.cacheDir;
   // The plant is compiled into the model: its text is part of the key, and so
   // are the headers it and the glue include.
   req.extraSources = {{"plant.cpp", plantText}};
   req.keyFiles = {simDir() + "/plant.h", simDir() + "/plant_harness.h"};
-  std::string err;
-  std::string harness = sim::ensureModel(req, &err);
-  if (harness.empty()) {
-    std::cerr << "gapps cosim: error: " << err << "\n";
-    return 1;
-  }
+  std::string harness = buildModel(req, b.cacheDir, b.jobs, b.rebuild);
+  if (harness.empty()) return 1;
   std::vector<std::string> argv = compileArgs(harness, co);
   argv.insert(argv.end(), {"--steps", std::to_string(l.steps)});
   if (l.start >= 0) argv.insert(argv.end(), {"--start", std::to_string(l.start)});
@@ -119,16 +122,9 @@ int runUartCosim(const CommonOptions& co, const InterfaceOptions& i, const Model
   go.selector = b.selector;
   sim::ModelSources src = sim::generateUartModelSources(names, go);
   sim::ModelRequest req = sim::requestFor(u.topModule, b.selector + " selector, serial interface", design, src);
-  req.rebuild = b.rebuild;
-  req.jobs = b.jobs;
-  req.cacheDir = b.cacheDir;
   req.keyFiles = {simDir() + "/uart_model.h"};
-  std::string err;
-  std::string harness = sim::ensureModel(req, &err);
-  if (harness.empty()) {
-    std::cerr << "gapps cosim: error: " << err << "\n";
-    return 1;
-  }
+  std::string harness = buildModel(req, b.cacheDir, b.jobs, b.rebuild);
+  if (harness.empty()) return 1;
   std::vector<std::string> argv = compileArgs(harness, co);
   argv.insert(argv.end(), {"--vectors", std::to_string(b.vectors), "--seed", std::to_string(b.seed), "--show",
                            std::to_string(b.show), "--baud", std::to_string(i.baud), "--clock-hz",

@@ -10,6 +10,7 @@
 
 #include "driver/commands.h"
 #include "driver/interface_opt.h"
+#include "sim/model_cache.h"
 
 namespace gapps::driver {
 
@@ -36,6 +37,14 @@ int runClosedLoop(const CommonOptions& c, const LoopOptions& l, const ModelBuild
 
 // `gapps cosim FILE --interface uart`: exit code (0 no mismatch).
 int runUartCosim(const CommonOptions& c, const InterfaceOptions& i, const ModelBuildOptions& b);
+
+// Finds or builds the model of `req` with these cache options; its harness, or ""
+// after saying why on stderr.
+std::string buildModel(sim::ModelRequest req, const std::string& cacheDir, int jobs, bool rebuild);
+
+// The harness's command line up to its own options: the model, FILE and the
+// compile options it must compile FILE with (sim/harness_program.h).
+std::vector<std::string> compileArgs(const std::string& harness, const CommonOptions& co);
 
 // Runs a built model (a harness) with this process's stdout and stderr; its exit status.
 int runHarnessProcess(const std::vector<std::string>& argv);

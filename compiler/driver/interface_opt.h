@@ -1,6 +1,6 @@
 // `--interface uart` (and its --baud, --clock-hz, --uart-timeout): the options
 // that wrap a command's circuit in the serial register interface
-// (compiler/verilog_uart.h), shared by emit, synth, cosim and testbench.
+// (compiler/verilog/uart.h), shared by emit, synth, cosim and testbench.
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -39,7 +39,7 @@ struct Design {
   std::string module;
   std::vector<HdlPort> ports;
   // Place and route this module instead of <module> (the serial top of
-  // `--interface uart`, verilog_uart.h), with these ports, defined in these
+  // `--interface uart`, verilog/uart.h), with these ports, defined in these
   // files of `dir` besides <module>.v; empty: <module> itself.
   std::string pnrTop;
   std::vector<HdlPort> pnrPorts;

@@ -1,4 +1,4 @@
-// The serial register interface: see verilog_uart.h for the frame format.
+// The serial register interface: see uart.h for the frame format.
 //
 // The generated top, <module>_uart, is
 //
@@ -379,7 +379,7 @@ UartEmitResult emitUartTop(const Program& p, const VerilogNames& names, const Ua
   v += "\n    );\n";
   v += fmt::format("    assign error = out_{};\n\n", m.outputs.size() - 1);
 
-  v += "    // The frame parser (verilog_uart.h: the frame format).\n";
+  v += "    // The frame parser (uart.h: the frame format).\n";
   v += "    localparam [2:0] S_IDLE = 3'd0, S_ALO = 3'd1, S_AHI = 3'd2, S_LEN = 3'd3, S_DATA = 3'd4,\n"
        "                     S_COMMIT = 3'd5, S_SEND = 3'd6, S_DISCARD = 3'd7;\n";
   v += "    reg [2:0] state = S_IDLE;\n    reg [7:0] cmd = 8'd0, len = 8'd0, status = 8'd0, commits = 8'd0;\n";

@@ -32,7 +32,7 @@
 //
 // Each pair k becomes p<k>_<goal>_cond and p<k>_<goal>_<field> (the stored,
 // encoded action; unspecified fields the default), <goal> the kind and functor of
-// the goal its rule reduced (`p1_ach_facing_cond`; pairWireStem in
+// the goal its rule reduced (`p1_ach_facing_cond`; VerilogNames in
 // verilog_names.h), with a comment giving the whole goal and the source locations
 // of the form that made the pair and of its rule. The selector is generated per
 // program rather than instantiated from hdl/ (same structures as

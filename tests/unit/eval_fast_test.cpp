@@ -1,4 +1,4 @@
-// Unit tests of the reference evaluator's compiled steps (compiler/eval.h):
+// Unit tests of the reference evaluator's compiled steps (compiler/ir/eval.h):
 // every operation the inline switch computes, and the ExprDag::apply fallback,
 // against ExprDag::apply itself on corner and random operands of several
 // widths and signedness; and whole programs (the examples, random and

@@ -1,4 +1,4 @@
-// The serial register interface's register map and generator (compiler/verilog_uart.h):
+// The serial register interface's register map and generator (compiler/verilog/uart.h):
 // addresses, byte counts, the layout signature, the clocks per bit, the generated
 // top's ports and the header's tables. Runs under ASan/UBSan with the unit suite;
 // the circuit itself is tested bit by bit in tests/cosim/uart.sh.
