@@ -69,6 +69,9 @@ private:
   const Term* pattern(const SExpr* e, Scope& scope);
   const Term* rex(const SExpr* e, Scope& scope);
   const Term* callArg(const SExpr* e, Scope& scope);
+  // A symbol bound in this scope: a ?variable, a Rex parameter or a defconst
+  // (its value); nullptr for any other symbol.
+  const Term* boundSymbol(const SExpr* e, Scope& scope);
   std::string scopeList(const Scope& s);
   const Term* goal(const SExpr* e, Scope& scope);
 

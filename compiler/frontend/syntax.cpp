@@ -60,6 +60,17 @@ const Term* FrontEnd::pattern(const SExpr* e, Scope& scope) {
   return nullptr;
 }
 
+const Term* FrontEnd::boundSymbol(const SExpr* e, Scope& scope) {
+  const std::string& n = e->text;
+  if (n[0] == '?') return terms_.var(scope.var(n), terms_.intern(n), e->loc);
+  if (auto it = scope.params.find(n); it != scope.params.end()) return terms_.var(it->second, terms_.intern(n), e->loc);
+  if (auto it = consts_.find(n); it != consts_.end()) {
+    const Term* v = it->second.value;
+    return v->kind == TermKind::Int ? terms_.integer(v->ival, e->loc) : terms_.sym(*v->name, e->loc);
+  }
+  return nullptr;
+}
+
 // A Rex expression: shape checked, parameters and ?variables made template
 // variables, constants substituted. Returns a term even after an error (a
 // placeholder 0) so that checking goes on.
@@ -69,13 +80,7 @@ const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
     case SExprKind::String: return terms_.str(e->text, e->loc);
     case SExprKind::Symbol: {
       const std::string& n = e->text;
-      if (n[0] == '?') return terms_.var(scope.var(n), terms_.intern(n), e->loc);
-      if (auto it = scope.params.find(n); it != scope.params.end())
-        return terms_.var(it->second, terms_.intern(n), e->loc);
-      if (auto it = consts_.find(n); it != consts_.end()) {
-        const Term* v = it->second.value;
-        return v->kind == TermKind::Int ? terms_.integer(v->ival, e->loc) : terms_.sym(*v->name, e->loc);
-      }
+      if (const Term* b = boundSymbol(e, scope)) return b;
       if (n == "true" || n == "false" || mod_.inputIndex(n) >= 0) return terms_.sym(n, e->loc);
       if (rexNames_.count(n))
         diags_.error(e->loc, fmt::format("'{}' is a function: call it as ({} ...)", n, n));
@@ -123,15 +128,8 @@ const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
 // expression; only names bound in this scope are substituted here.
 const Term* FrontEnd::callArg(const SExpr* e, Scope& scope) {
   if (e->isSym()) {
-    const std::string& n = e->text;
-    if (n[0] == '?') return terms_.var(scope.var(n), terms_.intern(n), e->loc);
-    if (auto it = scope.params.find(n); it != scope.params.end())
-      return terms_.var(it->second, terms_.intern(n), e->loc);
-    if (auto it = consts_.find(n); it != consts_.end()) {
-      const Term* v = it->second.value;
-      return v->kind == TermKind::Int ? terms_.integer(v->ival, e->loc) : terms_.sym(*v->name, e->loc);
-    }
-    return terms_.sym(n, e->loc);
+    if (const Term* b = boundSymbol(e, scope)) return b;
+    return terms_.sym(e->text, e->loc);
   }
   if (e->isList() && !e->square && e->size() > 0 && e->kids[0]->isSym() &&
       (findRexOp(e->kids[0]->text) || rexNames_.count(e->kids[0]->text)))
