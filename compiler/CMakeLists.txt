@@ -29,14 +29,14 @@ gapps_library(gapps_support
   SOURCES support/source.cpp support/int128.cpp support/output.cpp
   PUBLIC fmt::fmt)
 gapps_library(gapps_ir
-  SOURCES ir/term.cpp ir/module.cpp ir/ops.cpp ir/expr.cpp ir/program.cpp ir/eval.cpp
+  SOURCES ir/term.cpp ir/module.cpp ir/ops.cpp ir/expr.cpp ir/program.cpp ir/flatten.cpp ir/eval.cpp
   PUBLIC gapps_support absl::flat_hash_map absl::flat_hash_set absl::hash absl::inlined_vector)
 gapps_library(gapps_frontend
   SOURCES frontend/reader.cpp frontend/frontend.cpp frontend/declarations.cpp frontend/syntax.cpp
   PUBLIC gapps_ir)
 gapps_library(gapps_reduce
   SOURCES reduce/lower_rex.cpp reduce/rule_index.cpp reduce/conditions.cpp reduce/pairs.cpp reduce/reduce.cpp
-          reduce/goals.cpp reduce/merge.cpp reduce/finish.cpp
+          reduce/goals.cpp reduce/merge.cpp reduce/product.cpp reduce/finish.cpp
   PUBLIC gapps_ir)
 gapps_library(gapps_analysis
   SOURCES analysis/smt.cpp analysis/check.cpp analysis/optimize.cpp

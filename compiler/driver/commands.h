@@ -17,10 +17,11 @@ struct CommonOptions {
   std::string file;
   int maxDepth = 256;
   size_t maxPairs = 1000000;
+  bool noFactor = false;
   bool strict = false;
 };
 
-// Adds FILE and --max-depth/--max-pairs/--strict to a subcommand.
+// Adds FILE and --max-depth/--max-pairs/--no-factor/--strict to a subcommand.
 void addCommonOptions(CLI::App* sub, CommonOptions& o);
 // Compiles o.file (and with `optimize`, applies -O: pipeline.h) and prints its
 // diagnostics to stderr; on an error also the epilogue, and then !ok().

@@ -15,6 +15,9 @@ void addCommonOptions(CLI::App* sub, CommonOptions& o) {
       ->check(CLI::Range(1, 1000000));
   sub->add_option("--max-pairs", o.maxPairs, "pairs allowed in any intermediate program (default 1000000)")
       ->check(CLI::Range(static_cast<size_t>(1), static_cast<size_t>(1) << 40));
+  sub->add_flag("--no-factor", o.noFactor,
+                "build every `and` as its cross product, the flat program, even where its sides are independent "
+                "(LANGUAGE.md, \"Independent conjunctions\")");
   sub->add_flag("--strict", o.strict, "treat warnings (a goal no rule matches, a value that wraps) as errors");
 }
 
@@ -22,6 +25,7 @@ CompiledProgram compileOrReport(const CommonOptions& o, bool optimize, const Che
   PipelineOptions po;
   po.compile.reduce.maxDepth = o.maxDepth;
   po.compile.reduce.maxPairs = o.maxPairs;
+  po.compile.reduce.factor = !o.noFactor;
   po.compile.strict = o.strict;
   po.optimize = optimize;
   po.optimizeWith = optimizeWith;

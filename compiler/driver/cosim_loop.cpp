@@ -58,6 +58,7 @@ bool compileAndEmit(const CommonOptions& co, const std::string& selector, Compil
 std::vector<std::string> compileArgs(const std::string& harness, const CommonOptions& co) {
   std::vector<std::string> argv = {harness, co.file, "--max-depth", std::to_string(co.maxDepth), "--max-pairs",
                                    std::to_string(co.maxPairs)};
+  if (co.noFactor) argv.push_back("--no-factor");
   if (co.strict) argv.push_back("--strict");
   return argv;
 }

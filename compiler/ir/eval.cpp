@@ -145,6 +145,7 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
     for (NodeId a : pr.action)
       if (a != kNoNode) need[static_cast<size_t>(a)] = 1;
   }
+  for (const Product& pd : p.products) need[static_cast<size_t>(pd.cond)] = 1;
   // Operands have smaller ids, so one backward sweep marks everything needed.
   for (size_t i = dag.size(); i-- > 0;)
     if (need[i])
@@ -179,6 +180,10 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
     }
     fieldOut_.push_back(std::move(o));
   }
+  for (const Product& pd : p.products) productSlot_.push_back(slotOf_[static_cast<size_t>(pd.cond)]);
+  // A factored program is evaluated whole (runTree): its parts are chosen
+  // each on its own, which the pair-by-pair segments do not model.
+  if (p.factored()) lazy_ = false;
   for (const Pair& pr : p.pairs) {
     condSlot_.push_back(slotOf_[static_cast<size_t>(pr.cond)]);
     for (size_t f = 0; f < nf; ++f)
@@ -244,6 +249,8 @@ void Evaluator::store(int chosen, EvalResult& r) const {
   r.fields.resize(nf);
   r.pair = chosen;
   r.error = chosen < 0;
+  r.chosen.clear();
+  if (chosen >= 0) r.chosen.push_back(static_cast<uint32_t>(chosen));
   const uint32_t* act = chosen < 0 ? nullptr : actSlot_.data() + static_cast<size_t>(chosen) * nf;
   for (size_t f = 0; f < nf; ++f) {
     const FieldOut& o = fieldOut_[f];
@@ -261,7 +268,81 @@ void Evaluator::store(int chosen, EvalResult& r) const {
   }
 }
 
+bool Evaluator::chooseBlock(const Block& b, EvalResult& r, uint64_t* flat, bool* overflow) const {
+  uint64_t before = 0;  // flat pairs of the items before the chosen one
+  for (const Item& it : b.items) {
+    if (it.kind == Item::PairItem) {
+      if (vals_[condSlot_[it.index]]) {
+        r.chosen.push_back(it.index);
+        *flat = before;
+        return true;
+      }
+    } else if (vals_[productSlot_[it.index]]) {
+      // The first true pair of a product is each part's first true pair
+      // (LANGUAGE.md, "Independent conjunctions"); its flat index is theirs
+      // in mixed radix, the first part outermost.
+      const size_t mark = r.chosen.size();
+      uint64_t idx = 0;
+      bool all = true;
+      for (const Block& part : p_.products[it.index].parts) {
+        uint64_t k = 0;
+        if (!chooseBlock(part, r, &k, overflow)) {
+          all = false;
+          break;
+        }
+        const unsigned __int128 w = static_cast<unsigned __int128>(idx) * flatCount(p_, part) + k;
+        if (w >= (uint64_t{1} << 63)) *overflow = true;
+        idx = static_cast<uint64_t>(w);
+      }
+      if (all) {
+        const unsigned __int128 w = static_cast<unsigned __int128>(before) + idx;
+        if (w >= (uint64_t{1} << 63)) *overflow = true;
+        *flat = static_cast<uint64_t>(w);
+        return true;
+      }
+      r.chosen.resize(mark);
+    }
+    const uint64_t n = flatCount(p_, it);
+    if (n >= (uint64_t{1} << 63) - before) *overflow = true;
+    before += n;
+  }
+  return false;
+}
+
+void Evaluator::runTree(const std::vector<i128>& inputs, EvalResult& r) {
+  execAll(inputs, all_);
+  const size_t nf = fieldOut_.size();
+  r.fields.resize(nf);
+  r.chosen.clear();
+  uint64_t flat = 0;
+  bool overflow = false;
+  r.error = !chooseBlock(p_.top, r, &flat, &overflow);
+  r.pair = r.error ? -1 : overflow ? -2 : static_cast<int64_t>(flat);
+  // Field by field: the first chosen pair (in part order) that sets it.
+  for (size_t f = 0; f < nf; ++f) {
+    const FieldOut& o = fieldOut_[f];
+    uint32_t slot = ~0u;
+    for (uint32_t k : r.chosen)
+      if ((slot = actSlot_[static_cast<size_t>(k) * nf + f]) != ~0u) break;
+    if (slot == ~0u) {
+      r.fields[f] = o.dflt;
+      continue;
+    }
+    i128 v = vals_[slot];
+    if (o.kind == VType::Int)
+      v = wrapTo(v, o.width, o.isSigned);
+    else if (o.kind == VType::Str)
+      v = v >= 0 && static_cast<size_t>(v) < o.strIndex.size() ? o.strIndex[static_cast<size_t>(v)]
+                                                                : p_.stringIndex(f, p_.dag.stringOf(v));
+    r.fields[f] = v;
+  }
+}
+
 void Evaluator::run(const std::vector<i128>& inputs, EvalResult& r) {
+  if (p_.factored()) {
+    runTree(inputs, r);
+    return;
+  }
   if (!lazy_) {
     execAll(inputs, all_);
     int chosen = -1;
@@ -292,6 +373,11 @@ EvalResult Evaluator::run(const std::vector<i128>& inputs) {
 }
 
 EvalResult Evaluator::runAll(const std::vector<i128>& inputs) {
+  if (p_.factored()) {
+    EvalResult r;
+    runTree(inputs, r);
+    return r;
+  }
   execAll(inputs, all_);
   int chosen = -1;
   for (size_t k = 0; k < condSlot_.size() && chosen < 0; ++k)

@@ -6,6 +6,7 @@
 // into their field's type; `error` is true when no condition is true.
 #pragma once
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,13 @@ namespace gapps {
 
 struct EvalResult {
   std::vector<i128> fields;  // int: the stored value; bool: 0/1; string: index in the field's table
-  int pair = -1;             // chosen pair, -1 if none
+  // The chosen pair of the flat program (for a factored one, its index in
+  // the flat list `gapps reduce --flat` prints), -1 if none; -2 if a
+  // factored program's flat index does not fit 63 bits (then `chosen` says).
+  int64_t pair = -1;
+  // The chosen pairs of the program's tree (Program::pairs indices): the one
+  // chosen pair of a flat program, or one per part along a product; empty if none.
+  std::vector<uint32_t> chosen;
   bool error = false;
 };
 
@@ -97,8 +104,15 @@ private:
   // The result once the conditions of pairs 0..k are computed (and the
   // action of pair `chosen`, if not -1).
   void store(int chosen, EvalResult& r) const;
+  // A factored program (Program::factored): every needed node computed, then
+  // the first true item of `b`, a product's parts chosen each on its own.
+  // Appends the chosen pairs to r.chosen, returns false if none; *flat is the
+  // chosen combination's index in b's flat list.
+  bool chooseBlock(const Block& b, EvalResult& r, uint64_t* flat, bool* overflow) const;
+  void runTree(const std::vector<i128>& inputs, EvalResult& r);
 
   const Program& p_;
+  std::vector<uint32_t> productSlot_;  // per product: its condition's slot
   std::vector<uint32_t> slotOf_;  // per DAG node: its slot (0 for a node no pair needs)
   std::vector<i128> vals_;        // per slot: the value
   std::vector<Step> all_;         // every needed node, in topological order

@@ -34,6 +34,7 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
     root(pr.cond);
     for (NodeId a : pr.action) root(a);
   }
+  for (const Product& pd : p.products) root(pd.cond);
   while (!stack.empty()) {
     NodeId n = stack.back();
     stack.pop_back();
@@ -64,16 +65,71 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
       named.emplace(static_cast<NodeId>(i), name);
     }
   }
-  for (size_t k = 0; k < p.pairs.size(); ++k) {
+  auto pairLine = [&](size_t k, const std::string& indent) {
     const Pair& pr = p.pairs[k];
-    out += fmt::format("[{}] {} ->", k, dag.print(pr.cond, inputs, &named));
+    out += fmt::format("{}[{}] {} ->", indent, k, dag.print(pr.cond, inputs, &named));
     for (size_t f = 0; f < pr.action.size(); ++f)
       out += fmt::format(" {}={}", p.fields()[f].name,
                          pr.action[f] == kNoNode ? "_" : dag.print(pr.action[f], inputs, &named));
     out += fmt::format("  ; {} at {}\n", pr.origin.goal, sm.format(pr.origin.formLoc));
+  };
+  if (!p.factored()) {
+    for (size_t k = 0; k < p.pairs.size(); ++k) pairLine(k, "");
+    out += fmt::format("{} pairs\n", p.pairs.size());
+    return out;
   }
-  out += fmt::format("{} pairs\n", p.pairs.size());
+  // The tree: a product, then each part's items two columns further in.
+  auto block = [&](auto& self, const Block& b, const std::string& indent) -> void {
+    for (const Item& it : b.items) {
+      if (it.kind == Item::PairItem) {
+        pairLine(it.index, indent);
+        continue;
+      }
+      const Product& pd = p.products[it.index];
+      const uint64_t n = flatCount(p, it);
+      out += fmt::format("{}[*{}] {} -> product of {} parts, {} flat pairs  ; {} at {}\n", indent, it.index,
+                         dag.print(pd.cond, inputs, &named), pd.parts.size(),
+                         n == UINT64_MAX ? std::string("over 2^64") : std::to_string(n), pd.origin.goal,
+                         sm.format(pd.origin.formLoc));
+      for (size_t k = 0; k < pd.parts.size(); ++k) {
+        out += fmt::format("{}  part {}:\n", indent, k + 1);
+        self(self, pd.parts[k], indent + "    ");
+      }
+    }
+  };
+  block(block, p.top, "");
+  const uint64_t flat = flatCount(p, p.top);
+  out += fmt::format("{} pairs in {} product{} ({} flat pairs)\n", p.pairs.size(), p.products.size(), p.products.size() == 1 ? "" : "s",
+                     flat == UINT64_MAX ? std::string("over 2^64") : std::to_string(flat));
   return out;
+}
+
+Block Program::topBlock() const {
+  if (factored()) return top;
+  Block b;
+  b.items.reserve(pairs.size());
+  for (size_t k = 0; k < pairs.size(); ++k) b.items.push_back({Item::PairItem, static_cast<uint32_t>(k)});
+  return b;
+}
+
+uint64_t flatCount(const Program& p, const Item& it) {
+  if (it.kind == Item::PairItem) return 1;
+  unsigned __int128 n = 1;
+  for (const Block& b : p.products[it.index].parts) {
+    n *= flatCount(p, b);
+    if (n >= UINT64_MAX) return UINT64_MAX;
+  }
+  return static_cast<uint64_t>(n);
+}
+
+uint64_t flatCount(const Program& p, const Block& b) {
+  uint64_t n = 0;
+  for (const Item& it : b.items) {
+    const uint64_t k = flatCount(p, it);
+    if (k >= UINT64_MAX - n) return UINT64_MAX;
+    n += k;
+  }
+  return n;
 }
 
 }  // namespace gapps

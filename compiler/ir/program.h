@@ -7,6 +7,7 @@
 // the innermost rule, and the form (a `do`, or the `and` that merged it).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -40,10 +41,36 @@ struct EmptyGoal {
   bool noRule;  // true: no rule matched; false: its rules gave no pair
 };
 
+// The program as a tree (LANGUAGE.md, "Independent conjunctions"): a sequence
+// of items, each a pair or a product of independent parts, every part a
+// sequence of its own. A product's first true pair is the tuple of its parts'
+// first true pairs, its action theirs merged field by field (⊥ takes the
+// other part; where several set a field, the first part's value: they are
+// identical, or the field's mergeability is the constant true and the merge
+// the default). The flat program, every combination in LANGUAGE.md's order,
+// stays the meaning (ir/flatten.h expands it); the tree is linear in the
+// parts where the flat list is their product.
+struct Item {
+  enum Kind : uint8_t { PairItem, ProductItem } kind = PairItem;
+  uint32_t index = 0;  // into Program::pairs or Program::products
+};
+struct Block {
+  std::vector<Item> items;
+};
+struct Product {
+  NodeId cond = kNoNode;     // conjoined outside the parts: the `if` conditions and prio guards above it
+  std::vector<Block> parts;  // two or more, none empty
+  Origin origin;             // the `and` that made it
+};
+
 struct Program {
   std::shared_ptr<const Module> module;
   ExprDag dag;
+  // Every pair. A flat program (no products) is these in priority order; a
+  // factored one numbers them depth first along `top`.
   std::vector<Pair> pairs;
+  std::vector<Product> products;  // depth first along `top`, a product before those in its parts
+  Block top;                      // the tree; empty (unused) when there are no products
   std::vector<EmptyGoal> emptyGoals;
   // Per field: the string table (index 0 is the default); empty for other types.
   std::vector<std::vector<std::string>> stringTables;
@@ -51,6 +78,10 @@ struct Program {
   const std::vector<FieldDecl>& fields() const { return module->fields; }
   const std::vector<InputDecl>& inputs() const { return module->inputs; }
   std::vector<std::string> inputNames() const;
+  // Some `and` was kept as a product; else the pairs are the program, in order.
+  bool factored() const { return !products.empty(); }
+  // The tree: `top`, or for a flat program one item per pair.
+  Block topBlock() const;
   // Index of a string in a field's table, -1 if absent.
   int stringIndex(size_t field, const std::string& s) const;
 };
@@ -59,6 +90,13 @@ struct Program {
 // then "N pairs". Subexpressions used more than once and larger than a few
 // symbols are printed once as `tK = ...` before the pairs, so the text stays
 // linear in the size of the DAG.
+// A factored program prints its tree: a product as a group `[*k] product of N
+// parts (F flat pairs)` with each part's items indented below it.
 std::string printProgram(const Program& p, const SourceManager& sm);
+
+// The number of pairs of the flat program of a block, item or product: sums
+// and products, saturating at UINT64_MAX (a 30-way product of 4 is 2^60).
+uint64_t flatCount(const Program& p, const Block& b);
+uint64_t flatCount(const Program& p, const Item& it);
 
 }  // namespace gapps

@@ -15,6 +15,16 @@ const CondNode* Conditions::guard(const std::vector<const CondNode*>& dom) {
   return node(std::move(n));
 }
 
+const CondNode* Conditions::any(const std::vector<const CondNode*>& dom) {
+  CondNode n;
+  n.kind = CondNode::Any;
+  n.ground = true;
+  for (const CondNode* d : dom) n.ground = n.ground && d->ground;
+  n.dom = domArena_.copy(dom.data(), dom.size());
+  n.ndom = dom.size();
+  return node(std::move(n));
+}
+
 const CondNode* Conditions::subst(const CondNode* c, Env env) {
   if (c->ground || !env) return c;
   switch (c->kind) {
@@ -30,6 +40,11 @@ const CondNode* Conditions::subst(const CondNode* c, Env env) {
       std::vector<const CondNode*> d;
       for (size_t i = 0; i < c->ndom; ++i) d.push_back(subst(c->dom[i], env));
       return guard(d);
+    }
+    case CondNode::Any: {
+      std::vector<const CondNode*> d;
+      for (size_t i = 0; i < c->ndom; ++i) d.push_back(subst(c->dom[i], env));
+      return any(d);
     }
   }
   return c;

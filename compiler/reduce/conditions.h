@@ -21,7 +21,7 @@ namespace gapps::reduction {
 // (bench/results/history.md). So the kinds' operands share storage: a Leaf's
 // term, an And's (a, b), a Guard's (dom, ndom).
 struct CondNode {
-  enum Kind : uint8_t { True, Leaf, And, Guard } kind = True;
+  enum Kind : uint8_t { True, Leaf, And, Guard, Any } kind = True;
   bool ground = true;
   bool product = false;  // And: made by a cross product
   // A Guard is in the tree outside any guard's alternatives: only then does the
@@ -34,11 +34,11 @@ struct CondNode {
   union {
     const Term* term = nullptr;            // Leaf
     const CondNode* a;                     // And
-    const CondNode* const* dom;            // Guard: ¬(dom[0] ∨ .. ∨ dom[ndom-1])
+    const CondNode* const* dom;            // Guard: ¬(dom[0] ∨ .. ∨ dom[ndom-1]); Any: the disjunction
   };
   union {
     const CondNode* b = nullptr;  // And
-    size_t ndom;                  // Guard
+    size_t ndom;                  // Guard, Any
   };
   static constexpr NodeId kUnlowered = -2;
 };
@@ -83,6 +83,9 @@ public:
   }
   // ¬(dom[0] ∨ .. ∨ dom[n-1]), a prio guard: the alternatives are copied.
   const CondNode* guard(const std::vector<const CondNode*>& dom);
+  // dom[0] ∨ .. ∨ dom[n-1], never dropped: the domain of a product's part
+  // (a prio's guard of a product says the product applies, not one pair).
+  const CondNode* any(const std::vector<const CondNode*>& dom);
   // The condition tree with every leaf resolved under env; ground parts shared.
   // O(nodes not ground) new nodes.
   const CondNode* subst(const CondNode* c, Env env);

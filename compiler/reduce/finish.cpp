@@ -76,6 +76,15 @@ NodeId Reducer::lowerCondUncached(const CondNode* c, Env env, bool real) {
       }
       return dag.mkNot(dag.mkOr(std::move(d)));
     }
+    case CondNode::Any: {
+      std::vector<NodeId> d;
+      for (size_t i = 0; i < c->ndom; ++i) {
+        NodeId n = lowerCond(c->dom[i], env, true);
+        if (n == kNoNode) return kNoNode;
+        d.push_back(n);
+      }
+      return dag.mkOr(std::move(d));
+    }
   }
   return kNoNode;
 }
@@ -159,14 +168,21 @@ std::string Reducer::goalHead(const Term* g) const {
 
 void Reducer::finish(const Seq& top) {
   WrapStack wraps;
+  block_ = &prog_->top;
   if (top) finishSeq(*top, wraps);
+  if (prog_->products.empty()) prog_->top.items.clear();  // a flat program: the pairs in order
   buildStringTables();
 }
 
 void Reducer::finishSeq(const SeqNode& s, WrapStack& wraps) {
   switch (s.kind) {
     case SeqNode::Leaf:
-      for (const RawPair* p = s.leafPairs(); p != s.leafPairs() + s.size; ++p) finishPair(*p, lowerUnder(wraps, *p));
+      for (const RawPair* p = s.leafPairs(); p != s.leafPairs() + s.size; ++p) {
+        if (isProduct(*p))
+          finishProduct(*p, lowerUnder(wraps, *p));
+        else
+          finishPair(*p, lowerUnder(wraps, *p));
+      }
       return;
     case SeqNode::Cat:
       for (const Seq& k : s.kids) finishSeq(*k, wraps);
@@ -215,7 +231,45 @@ void Reducer::finishPair(const RawPair& p, NodeId c) {
   } else {
     out.origin = {"top-goal", o->ruleLoc, o->formLoc, "top"};
   }
+  block_->items.push_back({Item::PairItem, static_cast<uint32_t>(prog_->pairs.size())});
   prog_->pairs.push_back(std::move(out));
+}
+
+void Reducer::finishProduct(const RawPair& it, NodeId c) {
+  if (c == kNoNode || prog_->dag.isFalse(c)) return;
+  const size_t pairsAt = prog_->pairs.size();
+  const size_t productsAt = prog_->products.size();
+  prog_->products.emplace_back();  // its place, before the products in its parts
+  Product pd;
+  pd.cond = c;
+  const OriginRec* o = it.origin;
+  if (o->goal) {
+    const auto& [text, head] = originText(terms_.resolve(o->goal, it.env));
+    pd.origin = {text, o->ruleLoc, o->formLoc, head};
+  } else {
+    pd.origin = {"top-goal", o->ruleLoc, o->formLoc, "top"};
+  }
+  Block* outer = block_;
+  bool ok = true;
+  for (const Seq& s : o->product->parts) {
+    Block b;
+    block_ = &b;
+    WrapStack wraps;  // a part is a program of its own: no condition above its pairs
+    finishSeq(*s, wraps);
+    block_ = outer;
+    if (b.items.empty()) {  // every pair of a part false: the product has none
+      ok = false;
+      break;
+    }
+    pd.parts.push_back(std::move(b));
+  }
+  if (!ok) {
+    prog_->pairs.resize(pairsAt);
+    prog_->products.resize(productsAt);
+    return;
+  }
+  prog_->products[productsAt] = std::move(pd);
+  block_->items.push_back({Item::ProductItem, static_cast<uint32_t>(productsAt)});
 }
 
 void Reducer::buildStringTables() {

@@ -102,16 +102,8 @@ Res Reducer::evalGoal(const Term* g, Env env) {
 Res Reducer::memoize(const Term* g, const Term* rg, Res res, Env env) {
   if (res.anyEnv()) {
     Pairs ps = take(conds_, std::move(res));
-    for (RawPair& p : ps) {
-      if (!p.env) continue;
-      p.cond = conds_.subst(p.cond, p.env);
-      p.act = resolveActs(p.act, p.env);
-      if (p.origin->goal && !p.origin->goal->ground) {
-        p.origin =
-            origins_.make(OriginRec{terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
-      }
-      p.env = nullptr;
-    }
+    for (RawPair& p : ps)
+      if (p.env) p = closePair(p);
     res = Res{std::move(ps), nullptr};
   }
   checkGrowth(g->loc, "a goal", g);

@@ -39,7 +39,44 @@ Res Reducer::evalAnd(const Term* g, Env env) {
     }
     if (any) return out.done();
   }
-  Res sa = eval(A, env);  // pa points into it
+  const OriginRec* orig = origin(g->loc);
+  if (opts_.factor && mod_.fields.size() <= 64 && !sharesVars(A, B, env)) {
+    // Neither side reads a variable the other may bind: B is one program
+    // whatever A's pairs bound, evaluated once under env.
+    Res sa = eval(A, env);
+    if (sa.size() == 0) return {};  // as the cross product: B is never reduced
+    Res sb = eval(B, env);
+    if (sb.size() == 0) return {};
+    // Kept only where it is smaller: a product whose sides have one pair
+    // each (or 2 and 2) is no fewer pairs than its expansion, and a flat pair
+    // is the cheaper circuit (one AND, no merge).
+    uint64_t fa, fb;
+    size_t na, nb;
+    counts(view(conds_, sa), &fa, &na);
+    counts(view(conds_, sb), &fb, &nb);
+    const bool smaller = static_cast<unsigned __int128>(fa) * fb > na + nb;
+    if (smaller && independent(view(conds_, sa), view(conds_, sb))) {
+      checkSize(na + nb, g);
+      return makeProduct(std::move(sa), std::move(sb), orig, env);
+    }
+    // Coupled by a field, or no smaller: the cross product of the expanded
+    // sides, each pair with both sides' bindings (B's made on top of env,
+    // moved onto A's).
+    const Pairs xa = expandAll(std::move(sa));
+    const Pairs xb = expandAll(std::move(sb));
+    Pairs out;
+    out.reserve(std::min<size_t>(xa.size() * xb.size(), 4096));
+    for (const RawPair& p : xa)
+      for (const RawPair& q : xb) {
+        RawPair r;
+        if (!combine(p, q, orig, r)) continue;
+        r.env = rebase(q.env, env, p.env);
+        checkSize(out.size() + 1, g);
+        out.push_back(r);
+      }
+    return Res{std::move(out), nullptr};
+  }
+  Res sa = flatten(eval(A, env));  // pa points into it
   const PairSpan pa = view(conds_, sa);
   Pairs out;
   // B is evaluated once per distinct binding environment of A's pairs. Most
@@ -49,19 +86,18 @@ Res Reducer::evalAnd(const Term* g, Env env) {
   PairSpan pb0;
   Env e0 = nullptr;
   absl::flat_hash_map<Env, Pairs> byEnv;  // the environments after the first
-  const OriginRec* orig = origin(g->loc);
   for (const RawPair& p : pa) {
     PairSpan pb;  // valid until the next emplace (a flat map moves its values)
     if (!b0) {
       e0 = p.env;
-      b0 = eval(B, p.env);
+      b0 = flatten(eval(B, p.env));
       pb = pb0 = view(conds_, *b0);
       out.reserve(std::min<size_t>(pa.n * pb.n, 4096));  // most products keep most pairs
     } else if (p.env == e0) {
       pb = pb0;
     } else {
       auto it = byEnv.find(p.env);
-      if (it == byEnv.end()) it = byEnv.emplace(p.env, take(conds_, eval(B, p.env))).first;
+      if (it == byEnv.end()) it = byEnv.emplace(p.env, expandAll(eval(B, p.env))).first;
       pb = {it->second.data(), it->second.size()};
     }
     for (const RawPair& q : pb) {
@@ -72,6 +108,55 @@ Res Reducer::evalAnd(const Term* g, Env env) {
     }
   }
   return Res{std::move(out), nullptr};
+}
+
+// A result with its products expanded: itself (no copy) when it has none.
+Res Reducer::flatten(Res r) {
+  const PairSpan ps = view(conds_, r);
+  if (std::none_of(ps.begin(), ps.end(), [](const RawPair& p) { return isProduct(p); })) return r;
+  return Res{expandAll(std::move(r)), nullptr};
+}
+
+void Reducer::expandItem(const RawPair& it, Pairs& out) {
+  const ProductRec& rec = *it.origin->product;
+  Pairs acc;
+  bool first = true;
+  for (const Seq& s : rec.parts) {
+    Pairs part = expandAll(Res{{}, s});
+    if (first) {
+      acc = std::move(part);
+      first = false;
+      continue;
+    }
+    Pairs next;
+    for (const RawPair& p : acc)
+      for (const RawPair& q : part) {
+        RawPair r;
+        if (!combine(p, q, rec.flatOrigin, r)) continue;  // mergeable by independent(): kept
+        r.env = rebase(q.env, rec.base, p.env);
+        checkSize(out.size() + next.size() + 1, rec.flatOrigin->goal ? rec.flatOrigin->goal : terms_.sym("and", rec.flatOrigin->formLoc));
+        next.push_back(r);
+      }
+    acc = std::move(next);
+  }
+  for (RawPair& r : acc) {
+    r.cond = conds_.conj(it.cond, r.cond, false);
+    r.env = rebase(r.env, rec.base, it.env);
+    out.push_back(r);
+  }
+}
+
+Pairs Reducer::expandAll(Res r) {
+  Pairs ps = take(conds_, std::move(r));
+  if (std::none_of(ps.begin(), ps.end(), [](const RawPair& p) { return isProduct(p); })) return ps;
+  Pairs out;
+  for (const RawPair& p : ps) {
+    if (isProduct(p))
+      expandItem(p, out);
+    else
+      out.push_back(p);
+  }
+  return out;
 }
 
 bool Reducer::combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r) {

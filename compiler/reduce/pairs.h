@@ -18,11 +18,16 @@
 
 namespace gapps::reduction {
 
+struct ProductRec;
+
 // Where a pair came from: the goal whose rule made it, the rule, the form.
 struct OriginRec {
   const Term* goal;  // nullptr: the top goal
   Loc ruleLoc;
   Loc formLoc;
+  // Not null: the "pair" is a product of independent parts (product.cpp), its
+  // act nullptr, its cond what is conjoined outside the parts.
+  const ProductRec* product = nullptr;
 };
 
 // Plain data, copied freely: `act` is an immutable array of one term (or
@@ -35,6 +40,8 @@ struct RawPair {
   uint64_t set = 0;  // bit i: act[i] is set (with at most 64 fields; see combine)
 };
 using Pairs = std::vector<RawPair>;
+
+inline bool isProduct(const RawPair& p) { return p.origin->product != nullptr; }
 
 // A goal's pairs as a persistent sequence: never changed once made, shared by
 // the memo and every use of a goal. `or`, a goal's rules and `if` combine
@@ -143,6 +150,17 @@ private:
     if (!tail.empty()) parts.push_back(leafSeq(std::move(tail)));
     tail.clear();
   }
+};
+
+// An `and` of independent sides kept as a product (LANGUAGE.md, "Independent
+// conjunctions"): its parts, each a sequence of its own, evaluated under
+// `base`; the pairs of its expansion come from `flat` (the `and`).
+struct ProductRec {
+  SeqParts parts;  // two or more, none empty
+  Env base;        // the parts' pairs' environments extend it (nullptr once closed)
+  const OriginRec* flatOrigin;
+  size_t pairs = 0;  // the factored pairs below it
+  uint64_t flat = 0;  // the pairs of its expansion (saturating)
 };
 
 // ---- operations on results (pairs.cpp) --------------------------------------

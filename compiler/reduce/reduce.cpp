@@ -242,7 +242,7 @@ Res Reducer::evalPrio(const Term* g, const std::vector<const Term*>& alts, Env e
     const PairSpan p = view(conds_, ps);
     std::vector<const CondNode*> dom;
     if (i + 1 < alts.size())
-      for (const RawPair& q : p) dom.push_back(conds_.subst(q.cond, q.env));
+      for (const RawPair& q : p) dom.push_back(domOf(q));
     checkGrowth(g->loc, "a 'prio'");
     checkSize(out.size() + p.n, g);
     for (RawPair q : p) {

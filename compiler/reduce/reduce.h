@@ -13,6 +13,9 @@ namespace gapps {
 struct ReduceOptions {
   int maxDepth = 256;          // nested rule applications
   size_t maxPairs = 1000000;   // pairs in any intermediate program
+  // Keep an `and` of independent sides as a product (LANGUAGE.md, "Independent
+  // conjunctions"); false: every `and` a cross product, the flat program (--no-factor).
+  bool factor = true;
 };
 
 // Reduces mod's top goal. Errors and warnings go to diags; the program is

@@ -6,6 +6,7 @@
 //   goals.cpp    ach/maint goals: matching rule heads, applying rules, the
 //                memo of ground goals, goals that recur in their own reduction
 //   merge.cpp    `and`: conjunctive rules, the cross product, merging actions
+//   product.cpp  `and` of independent sides kept as a product, its domain, closing it
 //   finish.cpp   the end: resolve, lower to the DAG, drop false pairs, string tables
 //
 // and the data they share in rule_index.h, conditions.h and pairs.h. The
@@ -16,6 +17,7 @@
 
 #include <fmt/format.h>
 
+#include <deque>
 #include <memory>
 #include <string>
 #include <unordered_set>
@@ -149,6 +151,34 @@ private:
   // The slot of (i, a, b, env): the entry if it holds them, else the slot reset.
   inline MergeSeen* mergeSeen(size_t i, const Term* a, const Term* b, Env env);
   const Term* mergeBody(const MergeDef& d, const Term* a, const Term* b);
+  // r with its products expanded (the pairs a cross product needs); r itself when it has none.
+  Res flatten(Res r);
+  // The pairs of r in order, every product replaced by the pairs of its
+  // expansion: what the cross product of its parts makes, in order.
+  Pairs expandAll(Res r);
+  void expandItem(const RawPair& it, Pairs& out);
+
+  // ---- independent conjunctions (product.cpp) --------------------------------
+
+  // a and b (resolved under env) have a variable in common: one side may bind
+  // what the other reads, so B is not one program but one per pair of A.
+  bool sharesVars(const Term* a, const Term* b, Env env);
+  // On every field both sides may set, every pair of their values merges at
+  // compile time with no test (identical, or a mergeability that is the
+  // constant true, and no merge function): the product may stay a product.
+  bool independent(PairSpan a, PairSpan b);
+  bool sameValue(PairSpan ps, size_t f, NodeId* val);
+  Res makeProduct(Res sa, Res sb, const OriginRec* orig, Env env);
+  // The pairs of ps's expansion (saturating) and its factored pairs.
+  void counts(PairSpan ps, uint64_t* flat, size_t* factored);
+  // The bindings of `top` made after `base` bound again on top of `onto`, in order.
+  Env rebase(Env top, Env base, Env onto);
+  // The domain of an item, for a prio's guard: its condition, and for a
+  // product the disjunction of each part's domains.
+  const CondNode* domOf(const RawPair& q);
+  // A pair closed over its own bindings (memoize); a product's parts each closed.
+  RawPair closePair(RawPair p);
+  RawPair closeProduct(const RawPair& it);
 
   // ---- the end: resolve, lower, drop false pairs (finish.cpp) ----------------
 
@@ -191,6 +221,9 @@ private:
   // One pair of the program, its condition c lowered: dropped if c is false or
   // something in it could not be lowered (reported there).
   void finishPair(const RawPair& p, NodeId c);
+  // A product of the program, its outer condition c lowered: each part a
+  // block of its own; dropped with its pairs if c is false or a part is empty.
+  void finishProduct(const RawPair& it, NodeId c);
   // Each string field's table: its default first, then the strings its actions
   // can take, in order of their first appearance in the source.
   void buildStringTables();
@@ -232,6 +265,8 @@ private:
   absl::flat_hash_set<std::pair<const Term*, size_t>> fitWarned_;  // (value, field) warned of in lowerAction
   std::vector<ValueType> fieldTypes_;  // each field's range, made once (lowerAction asks per pair and field)
   std::vector<NodeId> opsStack_;  // collectAnd's operands, a stack of nested lowerings
+  std::deque<ProductRec> products_;  // stable addresses; holds shared sequences, so not an ArrayArena
+  Block* block_ = nullptr;  // the block finish() is filling
   std::vector<MergeSeen> mergeSeen_ = std::vector<MergeSeen>(kMergeSeen);
 };
 

@@ -1,0 +1,202 @@
+// Independent conjunctions in the reduction (LANGUAGE.md, "Independent
+// conjunctions"; ../FACTORING.md's argument): an `and` whose sides share no
+// compile-time variable and can merge every pair of their values at compile
+// time is kept as a product of its sides, O(|A| + |B|), where the cross
+// product is O(|A| x |B|). Where something couples them later (a cross
+// product that needs the pairs), the product is expanded into exactly the
+// pairs the cross product would have made (reducer.h).
+#include <algorithm>
+#include <vector>
+
+#include "reduce/reducer.h"
+
+namespace gapps::reduction {
+
+namespace {
+
+void collectVars(const Term* t, std::vector<int>& out) {
+  if (t->ground) return;
+  if (t->kind == TermKind::Var) {
+    out.push_back(t->var);
+    return;
+  }
+  for (const Term* k : t->kids) collectVars(k, out);
+}
+
+}  // namespace
+
+Env Reducer::rebase(Env top, Env base, Env onto) {
+  if (top == base) return onto;
+  if (onto == base) return top;
+  std::vector<const Binding*> made;
+  for (Env b = top; b && b != base; b = b->parent) made.push_back(b);
+  for (auto it = made.rbegin(); it != made.rend(); ++it) onto = terms_.bind(onto, (*it)->var, (*it)->val);
+  return onto;
+}
+
+bool Reducer::sharesVars(const Term* a, const Term* b, Env env) {
+  const Term* ra = terms_.resolve(a, env);
+  const Term* rb = terms_.resolve(b, env);
+  if (ra->ground || rb->ground) return false;
+  std::vector<int> va, vb;
+  collectVars(ra, va);
+  collectVars(rb, vb);
+  std::sort(va.begin(), va.end());
+  std::sort(vb.begin(), vb.end());
+  std::vector<int> both;
+  std::set_intersection(va.begin(), va.end(), vb.begin(), vb.end(), std::back_inserter(both));
+  return !both.empty();
+}
+
+// The value every pair below `ps` that sets field f gives it, lowered as the
+// default mergeability test lowers it: *val stays kNoNode if none sets it;
+// false if two differ or one is not ground.
+bool Reducer::sameValue(PairSpan ps, size_t f, NodeId* val) {
+  const bool isBool = mod_.fields[f].type.kind == VType::Bool;
+  for (const RawPair& p : ps) {
+    if (!(p.set >> f & 1)) continue;
+    if (isProduct(p)) {
+      for (const Seq& part : p.origin->product->parts) {
+        Res r{{}, part};
+        if (!sameValue(view(conds_, r), f, val)) return false;
+      }
+      continue;
+    }
+    const Term* t = terms_.resolve(p.act[f], p.env);
+    if (!t->ground) return false;
+    NodeId n = isBool ? lower_.lowerBool(t) : lower_.lower(t);
+    if (n == kNoNode || (*val != kNoNode && *val != n)) return false;
+    *val = n;
+  }
+  return true;
+}
+
+bool Reducer::independent(PairSpan a, PairSpan b) {
+  uint64_t sa = 0, sb = 0;
+  for (const RawPair& p : a) sa |= p.set;
+  for (const RawPair& q : b) sb |= q.set;
+  for (uint64_t m = sa & sb; m; m &= m - 1) {
+    const size_t f = static_cast<size_t>(__builtin_ctzll(m));
+    // A merge function needs a merger unit over both chosen values: not yet
+    // built, so such a field couples the sides (the product is expanded).
+    if (mod_.merge[f].body) return false;
+    if (const Term* mg = mod_.mergeability[f].body) {
+      // Mergeable whatever the values: the merge is the default, the left value.
+      if (!mg->ground) return false;
+      NodeId n = lower_.lowerBool(mg);
+      if (n == kNoNode || !prog_->dag.isTrue(n)) return false;
+      continue;
+    }
+    NodeId v = kNoNode;
+    if (!sameValue(a, f, &v) || !sameValue(b, f, &v)) return false;
+  }
+  return true;
+}
+
+void Reducer::counts(PairSpan ps, uint64_t* flat, size_t* factored) {
+  unsigned __int128 f = 0;
+  size_t n = 0;
+  for (const RawPair& p : ps) {
+    f += isProduct(p) ? p.origin->product->flat : 1;
+    n += isProduct(p) ? p.origin->product->pairs : 1;
+  }
+  *flat = f >= UINT64_MAX ? UINT64_MAX : static_cast<uint64_t>(f);
+  *factored = n;
+}
+
+Res Reducer::makeProduct(Res sa, Res sb, const OriginRec* orig, Env env) {
+  auto* rec = &products_.emplace_back();
+  // An n-ary `and` folds left into nested products; a side that is itself one
+  // unconditional product under the same environment gives its parts instead,
+  // so that (and A B C) is one product of three (the merge, the leftmost
+  // value, is associative).
+  auto addSide = [&](Res r) {
+    if (r.size() == 1) {
+      const PairSpan one = view(conds_, r);
+      const RawPair& p = *one.begin();
+      if (isProduct(p) && p.cond == trueNode_ && p.env == env && p.origin->product->base == env) {
+        for (const Seq& s : p.origin->product->parts) rec->parts.push_back(s);
+        rec->pairs += p.origin->product->pairs;
+        return;
+      }
+    }
+    uint64_t f;
+    size_t n;
+    counts(view(conds_, r), &f, &n);
+    rec->pairs += n;
+    rec->parts.push_back(std::move(r).toSeq());
+  };
+  auto flatOf = [this](Res& r) {
+    uint64_t f;
+    size_t n;
+    counts(view(conds_, r), &f, &n);
+    return f;
+  };
+  const unsigned __int128 flat = static_cast<unsigned __int128>(flatOf(sa)) * flatOf(sb);
+  rec->flat = flat >= UINT64_MAX ? UINT64_MAX : static_cast<uint64_t>(flat);
+  addSide(std::move(sa));
+  addSide(std::move(sb));
+  rec->base = env;
+  rec->flatOrigin = orig;
+  uint64_t set = 0;
+  bool anyEnv = false;
+  for (const Seq& s : rec->parts) {
+    anyEnv = anyEnv || s->anyEnv;
+    Res r{{}, s};
+    for (const RawPair& p : view(conds_, r)) set |= p.set;
+  }
+  const OriginRec* o = origins_.make(OriginRec{orig->goal, orig->ruleLoc, orig->formLoc, rec});
+  // The item's environment is the one its parts' pairs extend: what a later
+  // cross product evaluates its other side under (the parts' own bindings
+  // reach only their own variables, which that side does not read).
+  return Res{{RawPair{env, trueNode_, nullptr, o, set}}, nullptr};
+}
+
+const CondNode* Reducer::domOf(const RawPair& q) {
+  const CondNode* c = conds_.subst(q.cond, q.env);
+  if (!isProduct(q)) return c;
+  for (const Seq& s : q.origin->product->parts) {
+    Res r{{}, s};
+    std::vector<const CondNode*> alts;
+    for (const RawPair& p : view(conds_, r)) alts.push_back(domOf(p));
+    c = conds_.conj(c, conds_.any(alts), false);
+  }
+  return c;
+}
+
+RawPair Reducer::closeProduct(const RawPair& it) {
+  const ProductRec& rec = *it.origin->product;
+  auto* closed = &products_.emplace_back();
+  closed->base = nullptr;
+  const OriginRec* f = rec.flatOrigin;
+  closed->flatOrigin = f->goal && !f->goal->ground
+                     ? origins_.make(OriginRec{terms_.resolve(f->goal, it.env), f->ruleLoc, f->formLoc})
+                     : f;
+  closed->pairs = rec.pairs;
+  closed->flat = rec.flat;
+  for (const Seq& s : rec.parts) {
+    Pairs ps = take(conds_, Res{{}, s});
+    for (RawPair& p : ps) p = closePair(p);
+    closed->parts.push_back(leafSeq(std::move(ps)));
+  }
+  RawPair out = it;
+  const OriginRec* o = it.origin;
+  const Term* g = o->goal && !o->goal->ground ? terms_.resolve(o->goal, it.env) : o->goal;
+  out.origin = origins_.make(OriginRec{g, o->ruleLoc, o->formLoc, closed});
+  out.cond = conds_.subst(it.cond, it.env);
+  out.env = nullptr;
+  return out;
+}
+
+RawPair Reducer::closePair(RawPair p) {
+  if (isProduct(p)) return closeProduct(p);
+  if (!p.env) return p;
+  p.cond = conds_.subst(p.cond, p.env);
+  p.act = resolveActs(p.act, p.env);
+  if (p.origin->goal && !p.origin->goal->ground)
+    p.origin = origins_.make(OriginRec{terms_.resolve(p.origin->goal, p.env), p.origin->ruleLoc, p.origin->formLoc});
+  p.env = nullptr;
+  return p;
+}
+
+}  // namespace gapps::reduction
