@@ -66,6 +66,7 @@ using Clock = std::chrono::steady_clock;
 struct Options {
   HarnessProgram program;  // FILE and its compile options
   bool optimize = false;
+  bool flatReference = false;
   uint64_t vectors = 100000;
   uint64_t seed = 1;
   std::string vcd;
@@ -268,9 +269,16 @@ private:
     return s + "error=" + ((o[nf_] & 1) ? "true" : "false");
   }
 
-  std::string pairText(int k) const {
-    const Pair& pr = p_.pairs[static_cast<size_t>(k)];
+  std::string pairText(size_t k) const {
+    const Pair& pr = p_.pairs[k];
     return fmt::format("pair {}, {} at {}", k, pr.origin.goal, sm_.format(pr.origin.formLoc));
+  }
+  // The chosen pair, or for a product the pair chosen in each part.
+  std::string pairsText(const std::vector<uint32_t>& ks) const {
+    if (ks.size() == 1) return pairText(ks[0]);
+    std::string s = "the product of";
+    for (size_t i = 0; i < ks.size(); ++i) s += (i ? "; " : " ") + pairText(ks[i]);
+    return s;
   }
 
   // The pairs whose action (as the evaluator computes it for the vector last
@@ -344,13 +352,13 @@ private:
     out += fmt::format("  inputs    {}{}\n", reset ? "rst=1 " : "", formatInputs(in));
     // The evaluator's node values for `in`, for the pair and action texts:
     // every node's (runAll), since actionsMatching reads every pair's action.
-    int expPair = -1;
-    if (!reset) expPair = ev_.runAll(in).pair;
+    std::vector<uint32_t> expPairs;  // the chosen pair, or one per part of a product
+    if (!reset) expPairs = ev_.runAll(in).chosen;
     out += fmt::format("  expected  {}\n", formatOutputs(exp));
     if (reset)
       out += "            the defaults, in reset\n";
     else
-      out += fmt::format("            {}\n", expPair < 0 ? std::string("no pair applies: error") : pairText(expPair));
+      out += fmt::format("            {}\n", expPairs.empty() ? std::string("no pair applies: error") : pairsText(expPairs));
     out += fmt::format("  actual    {}\n", formatOutputs(act));
     int c = m.firstTrueCondition();
     std::string chosen = c == -2   ? "the circuit's pair conditions are not visible"
@@ -439,6 +447,9 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
   addProgramOptions(app, o.program);
   app.add_flag("--optimize", o.optimize,
                "the model is the circuit of the -O program; the evaluator still runs the unoptimised one");
+  app.add_flag("--flat-reference", o.flatReference,
+               "the evaluator runs the flat program (every `and` a cross product, --no-factor); the model is "
+               "the factored circuit");
   app.add_option("--vectors", o.vectors, "input vectors to drive (default 100000)");
   app.add_option("--seed", o.seed, "seed of the random vectors (default 1)");
   app.add_option("--vcd", o.vcd, "write a waveform (models built with --trace)");
@@ -466,8 +477,17 @@ int harnessMain(int argc, char** argv, const ModelInfo& info, ModelFactory make)
     std::cerr << "gapps cosim: error: --vcd needs a model built with tracing\n";
     return 2;
   }
+  // With --flat-reference the vectors are checked against the meaning of the
+  // program, the flat list (LANGUAGE.md, "Independent conjunctions"), not the
+  // tree the circuit was built from. Cost: the flat program's reduction.
+  CompiledProgram flat;
+  if (o.flatReference) {
+    flat = compileHarnessProgram(o.program, false, true);
+    if (!flat.ok()) return 1;
+    circuitPair.clear();
+  }
   std::unique_ptr<Model> m = make();
-  Harness h(o, info, c.reduced(), c.sources(), std::move(circuitPair));
+  Harness h(o, info, o.flatReference ? flat.reduced() : c.reduced(), c.sources(), std::move(circuitPair));
   return h.run(*m);
 }
 

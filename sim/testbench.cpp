@@ -134,7 +134,9 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
       for (size_t i = 0; i < ni; ++i) appendBits(bits, rawBits(in[i], iw[i]), iw[i]);
       for (size_t f = 0; f < nf; ++f) appendBits(bits, rawBits(r.fields[f], fw[f]), fw[f]);
       bits += r.error ? '1' : '0';
-      appendBits(bits, static_cast<uint64_t>(r.pair + 1), pw);
+      // The pair chosen (for a product, its first part's): what the circuit's
+      // first true pair condition is compared with in a mismatch report.
+      appendBits(bits, r.chosen.empty() ? 0 : static_cast<uint64_t>(r.chosen[0]) + 1, pw);
       ++done;
     }
     hex += toHex(bits) + "\n";

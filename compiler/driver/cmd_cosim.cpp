@@ -42,6 +42,7 @@ struct CosimOptions {
   bool rebuild = false;
   bool noProgress = false;
   bool optimize = false;
+  bool flatReference = false;
   std::string only;
   LoopOptions loop;       // --plant: the closed loop (cosim_loop.h)
   InterfaceOptions iface;  // --interface uart: the serial top, bit by bit
@@ -154,6 +155,7 @@ int runCosim(const CosimOptions& o, bool selectorGiven) {
     argv.insert(argv.end(), {"--vectors", std::to_string(o.vectors), "--seed", std::to_string(o.seed), "--show",
                              std::to_string(o.show)});
     if (o.optimize) argv.push_back("--optimize");
+    if (o.flatReference) argv.push_back("--flat-reference");
     if (!o.vcd.empty()) {
       argv.push_back("--vcd");
       argv.push_back(vcdFor(o.vcd, sel, selectors.size() > 1));
@@ -200,6 +202,9 @@ void registerCosim(CLI::App& app, int& exitCode) {
   sub->add_flag("-O,--optimize", o->optimize,
                 "co-simulate the circuit of `gapps emit -O` (dead pairs and implied conjuncts dropped) against the "
                 "evaluator of the unoptimised program");
+  sub->add_flag("--flat-reference", o->flatReference,
+                "check the factored circuit against the evaluator of the flat program (every `and` a cross "
+                "product, as --no-factor reduces it): the meaning, where the default checks the tree");
   sub->add_option("--only", o->only,
                   "benchmarking: run only the model or only the evaluator over the vectors and report the speed")
       ->check(CLI::IsMember({"model", "evaluator"}));

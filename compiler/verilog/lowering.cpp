@@ -65,6 +65,7 @@ void ExprLowering::demand() {
     if (e.empty()) e.assign(fields().size(), 0);
     e[f] = 1;
   };
+  for (const Product& pd : p_.products) needValue(pd.cond);
   for (const Pair& pr : p_.pairs) {
     needValue(pr.cond);
     for (size_t f = 0; f < pr.action.size(); ++f) {

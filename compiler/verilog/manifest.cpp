@@ -108,6 +108,31 @@ ojson ManifestWriter::manifest() const {
     pairs.push_back(j);
   }
   m["pairs"] = pairs;
+  if (p_.factored()) {
+    // The tree (ir/program.h): a block is a list of items, "pair k" or
+    // "product q"; a product's parts are blocks.
+    auto block = [&](const Block& b) {
+      ojson items = ojson::array();
+      for (const Item& it : b.items) items.push_back(fmt::format("{} {}", it.kind == Item::PairItem ? "pair" : "product", it.index));
+      return items;
+    };
+    ojson prods = ojson::array();
+    for (size_t q = 0; q < p_.products.size(); ++q) {
+      const Product& pd = p_.products[q];
+      ojson j;
+      j["index"] = q;
+      j["goal"] = pd.origin.goal;
+      j["location"] = sm_.format(pd.origin.formLoc);
+      j["valid_wire"] = fmt::format("{}x{}_valid", names_.sel, q);
+      j["flat_pairs"] = flatCount(p_, Item{Item::ProductItem, static_cast<uint32_t>(q)});
+      ojson parts = ojson::array();
+      for (const Block& b : pd.parts) parts.push_back(block(b));
+      j["parts"] = parts;
+      prods.push_back(j);
+    }
+    m["products"] = prods;
+    m["top"] = block(p_.top);
+  }
   return m;
 }
 

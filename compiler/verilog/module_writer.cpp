@@ -110,7 +110,7 @@ std::string ModuleWriter::coreModule(EmitResult* r) {
       body += line + "\n";
     }
   }
-  body += "\n" + selector();
+  body += "\n" + (p_.factored() ? treeSelectors() : selector());
   // Outputs.
   body += "\n    // ---- outputs: slices of the selected vector; error when no pair applies\n";
   int hi = dataWidth() - 1;
@@ -203,6 +203,150 @@ std::string ModuleWriter::selector() const {
   return SelectorWriter(std::move(s)).text();
 }
 
+std::vector<char> ModuleWriter::maySet(const Item& it) const {
+  std::vector<char> m(fields().size(), 0);
+  if (it.kind == Item::PairItem) {
+    for (size_t f = 0; f < m.size(); ++f) m[f] = p_.pairs[it.index].action[f] != kNoNode;
+    return m;
+  }
+  for (const Block& b : p_.products[it.index].parts) {
+    std::vector<char> k = maySet(b);
+    for (size_t f = 0; f < m.size(); ++f) m[f] = m[f] || k[f];
+  }
+  return m;
+}
+
+std::vector<char> ModuleWriter::maySet(const Block& b) const {
+  std::vector<char> m(fields().size(), 0);
+  for (const Item& it : b.items) {
+    std::vector<char> k = maySet(it);
+    for (size_t f = 0; f < m.size(); ++f) m[f] = m[f] || k[f];
+  }
+  return m;
+}
+
+std::string ModuleWriter::treeSelectors() {
+  std::string s = fmt::format(
+      "    // ---- the tree of the program (LANGUAGE.md, \"Independent conjunctions\"): {} products.\n"
+      "    // A product's parts have selectors of their own, side by side; the product applies when its\n"
+      "    // condition and every part do ({}x<q>_valid), and its action is the parts' chosen actions\n"
+      "    // merged per field: the first part whose chosen pair sets the field ({}x<q>_<m>_set_<field>).\n"
+      "    // Cost: the parts' selectors summed, one AND per product, a mux per part and shared field.\n",
+      p_.products.size(), names_.sel, names_.sel);
+  return s + blockSelector(p_.top, names_.sel, {});
+}
+
+std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefix, const std::vector<size_t>& need) {
+  const size_t nf = fields().size();
+  const int w = dataWidth();
+  std::string s;
+  SelectorSpec spec;
+  spec.kind = opts_.selector;
+  spec.width = w + static_cast<int>(need.size());
+  spec.prefix = prefix;
+  auto concat = [](const std::vector<std::string>& parts) {
+    if (parts.size() == 1) return parts[0];
+    std::string c = "{";
+    for (size_t i = 0; i < parts.size(); ++i) c += (i ? ", " : "") + parts[i];
+    return c + "}";
+  };
+  std::vector<std::string> dflt;
+  for (size_t f = 0; f < nf; ++f) dflt.push_back(defaultLit(f));
+  for (size_t i = 0; i < need.size(); ++i) dflt.push_back("1'b0");
+  spec.dflt = concat(dflt);
+  for (const Item& it : b.items) {
+    if (it.kind == Item::PairItem) {
+      std::vector<std::string> d;
+      for (size_t f = 0; f < nf; ++f) d.push_back(actionWire(it.index, f));
+      for (size_t f : need) d.push_back(p_.pairs[it.index].action[f] != kNoNode ? "1'b1" : "1'b0");
+      spec.conds.push_back(condWire(it.index));
+      spec.data.push_back(concat(d));
+      continue;
+    }
+    // A product: each part's selector, then the merge. A part outputs a set
+    // bit for a field another part may set too (the merge needs it) or that
+    // the block above asks for (its own merge).
+    const Product& pd = p_.products[it.index];
+    const std::string q = fmt::format("{}x{}_", names_.sel, it.index);
+    std::vector<std::vector<char>> sets;
+    for (const Block& part : pd.parts) sets.push_back(maySet(part));
+    std::vector<std::vector<size_t>> partNeed(pd.parts.size());
+    for (size_t m = 0; m < pd.parts.size(); ++m)
+      for (size_t f = 0; f < nf; ++f) {
+        if (!sets[m][f]) continue;
+        bool shared = std::find(need.begin(), need.end(), f) != need.end();
+        for (size_t o = 0; o < pd.parts.size() && !shared; ++o) shared = o != m && sets[o][f];
+        if (shared) partNeed[m].push_back(f);
+      }
+    std::string where = "at " + sm_.format(pd.origin.formLoc);
+    if (pd.origin.ruleLoc.valid()) where += ", rule at " + sm_.format(pd.origin.ruleLoc);
+    s += fmt::format("\n    // product {}: {} parts of {} {}\n", it.index, pd.parts.size(),
+                     commentSafe(pd.origin.goal), commentSafe(where));
+    for (size_t m = 0; m < pd.parts.size(); ++m) {
+      s += fmt::format("    // product {}, part {}\n", it.index, m + 1);
+      s += blockSelector(pd.parts[m], fmt::format("{}{}_", q, m + 1), partNeed[m]);
+    }
+    // The slices of a part's selected data: the fields, then its set bits.
+    auto fieldSlice = [&](size_t m, size_t f) {
+      const int pw = w + static_cast<int>(partNeed[m].size());
+      int hi = pw - 1;
+      for (size_t g = 0; g < f; ++g) hi -= fieldPortWidth(p_, g);
+      const int fw = fieldPortWidth(p_, f);
+      if (pw == 1) return fmt::format("{}{}_out", q, m + 1);
+      return fw == 1 ? fmt::format("{}{}_out[{}]", q, m + 1, hi)
+                     : fmt::format("{}{}_out[{}:{}]", q, m + 1, hi, hi - fw + 1);
+    };
+    auto setBit = [&](size_t m, size_t f) {
+      const auto& pn = partNeed[m];
+      const size_t j = static_cast<size_t>(std::find(pn.begin(), pn.end(), f) - pn.begin());
+      return fmt::format("{}{}_out[{}]", q, m + 1, pn.size() - 1 - j);
+    };
+    std::string valid = low_.ref(pd.cond) == "1'b1" ? std::string() : low_.ref(pd.cond);
+    for (size_t m = 0; m < pd.parts.size(); ++m)
+      valid += (valid.empty() ? "" : " & ") + fmt::format("{}{}_any", q, m + 1);
+    s += fmt::format("    wire {}valid = {};\n", q, valid);
+    std::vector<std::string> d;
+    for (size_t f = 0; f < nf; ++f) {
+      const FieldDecl& fd = fields()[f];
+      const std::string ty =
+          decl(fieldPortWidth(p_, f), fd.type.kind == VType::Int && fd.type.isSigned, fd.type.kind == VType::Bool);
+      std::vector<size_t> setters;
+      for (size_t m = 0; m < pd.parts.size(); ++m)
+        if (sets[m][f]) setters.push_back(m);
+      const std::string name = q + names_.fields[f];
+      if (setters.empty()) {
+        s += fmt::format("    wire {}{} = {};  // set by no part: the default\n", ty, name, defaultLit(f));
+      } else if (setters.size() == 1) {
+        s += fmt::format("    wire {}{} = {};  // set by part {} only\n", ty, name, fieldSlice(setters[0], f),
+                         setters[0] + 1);
+      } else {
+        // The first part (in order) whose chosen pair sets it: a later part's
+        // value where no earlier one is set (a part that sets nothing gives
+        // the default, as it should where none is set).
+        std::string v = fieldSlice(setters.back(), f);
+        for (size_t i = setters.size() - 1; i-- > 0;)
+          v = fmt::format("{} ? {} : {}", setBit(setters[i], f), fieldSlice(setters[i], f),
+                          i + 2 == setters.size() ? v : "(" + v + ")");
+        s += fmt::format("    wire {}{} = {};  // the first part that sets it\n", ty, name, v);
+      }
+      d.push_back(name);
+    }
+    for (size_t f : need) {
+      std::string any;
+      for (size_t m = 0; m < pd.parts.size(); ++m)
+        if (sets[m][f]) any += (any.empty() ? "" : " | ") + setBit(m, f);
+      const std::string name = fmt::format("{}set_{}", q, names_.fields[f]);
+      s += fmt::format("    wire {} = {};\n", name, any.empty() ? "1'b0" : any);
+      d.push_back(name);
+    }
+    spec.conds.push_back(q + "valid");
+    spec.data.push_back(concat(d));
+  }
+  s += fmt::format("    // {}: the selector of {} items\n", prefix == names_.sel ? "the program" : prefix,
+                   b.items.size());
+  return s + SelectorWriter(std::move(spec)).text();
+}
+
 // ---- the registered top ----------------------------------------------------------------
 std::string ModuleWriter::topModule() {
   std::string s;
@@ -253,9 +397,14 @@ std::string ModuleWriter::header() const {
   s += fmt::format("// {}.v: generated by gapps {} from {}; do not edit.\n", names_.module, opts_.toolVersion,
                    commentSafe(src));
   s += fmt::format("// Regenerate with: gapps emit {} {}\n", commentSafe(src), commentSafe(emitOptionsText(opts_)));
-  s += fmt::format("// Program '{}': {} inputs, {} fields, {} pairs; ports and encodings in {}.json.\n",
-                   commentSafe(p_.module->name), p_.inputs().size(), fields().size(), p_.pairs.size(),
-                   names_.module);
+  std::string pairs = fmt::format("{} pairs", p_.pairs.size());
+  if (p_.factored()) {
+    const uint64_t flat = flatCount(p_, p_.top);
+    pairs += fmt::format(" in {} product{} ({} flat pairs)", p_.products.size(), p_.products.size() == 1 ? "" : "s",
+                         flat == UINT64_MAX ? std::string("over 2^64") : std::to_string(flat));
+  }
+  s += fmt::format("// Program '{}': {} inputs, {} fields, {}; ports and encodings in {}.json.\n",
+                   commentSafe(p_.module->name), p_.inputs().size(), fields().size(), pairs, names_.module);
   s += "//\n";
   s += fmt::format("// Module {}: registered outputs one clock after the inputs; rst (synchronous,\n",
                    names_.module);

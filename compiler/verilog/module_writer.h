@@ -33,6 +33,18 @@ private:
   std::string actionWire(size_t k, size_t f) const;
   std::string pairData(size_t k) const;
   std::string selector() const;
+  // A factored program (Program::factored): a selector per block of the tree,
+  // the parts of a product side by side, their chosen actions merged per field
+  // (product.cpp of the reduction says when that is exact). Ends in the same
+  // <sel>any and <sel>out as selector().
+  std::string treeSelectors();
+  // The wires of block b under `prefix`: the selectors of the products in it
+  // (their parts first), then its own, ending in <prefix>any and <prefix>out,
+  // whose data is the fields and then a set bit for each field of `need`.
+  std::string blockSelector(const Block& b, const std::string& prefix, const std::vector<size_t>& need);
+  // The fields some pair below item `it` sets.
+  std::vector<char> maySet(const Item& it) const;
+  std::vector<char> maySet(const Block& b) const;
 
   const Program& p_;
   const ExprDag& dag_;
