@@ -57,7 +57,7 @@ add_subdirectory(sim)
 add_subdirectory(compiler/driver)
 
 # The program generator (tests/gen): the property test, `gapps-gen` and the reduction benchmark.
-add_library(gapps_gen STATIC tests/gen/gen.cpp)
+add_library(gapps_gen STATIC tests/gen/gen.cpp tests/gen/gen_factor.cpp)
 gapps_target_warnings(gapps_gen)
 target_include_directories(gapps_gen PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests/gen)
 target_link_libraries(gapps_gen PUBLIC gapps_support)

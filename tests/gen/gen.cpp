@@ -21,6 +21,8 @@ std::optional<Kind> parseKind(const std::string& s) {
   if (s == "bench-rules") return Kind::BenchRules;
   if (s == "bench-deep") return Kind::BenchDeep;
   if (s == "bench-wide") return Kind::BenchWide;
+  if (s == "factor") return Kind::Factor;
+  if (s == "bench-factor") return Kind::BenchFactor;
   return std::nullopt;
 }
 
@@ -1243,6 +1245,8 @@ std::string generate(const Options& opts) {
     case Kind::BenchRules: return benchRules(rng, opts.size);
     case Kind::BenchDeep: return benchDeep(rng, opts.size);
     case Kind::BenchWide: return benchWide(rng, opts.size);
+    case Kind::Factor: return randomFactor(opts.seed, opts.size);
+    case Kind::BenchFactor: return benchFactor(opts.seed, opts.size);
   }
   return "";
 }

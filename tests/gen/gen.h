@@ -37,9 +37,9 @@
 
 namespace gapps::gen {
 
-enum class Kind { Random, BenchRules, BenchDeep, BenchWide };
+enum class Kind { Random, BenchRules, BenchDeep, BenchWide, Factor, BenchFactor };
 
-// "random", "bench-rules", "bench-deep", "bench-wide"; nullopt if unknown.
+// "random", "bench-rules", "bench-deep", "bench-wide", "factor", "bench-factor"; nullopt if unknown.
 std::optional<Kind> parseKind(const std::string& s);
 
 struct Options {
@@ -50,6 +50,12 @@ struct Options {
 
 // The program text for any kind.
 std::string generate(const Options& o);
+
+// Conjunctions over separately controlled fields (gen_factor.cpp): bench-factor,
+// `m` independent goals of 4 alternatives each; factor, a seeded mix of every
+// case the factoring of an `and` must get right, coupled ones included.
+std::string benchFactor(uint64_t seed, int m);
+std::string randomFactor(uint64_t seed, int size);
 
 // ---- the model of a random program ------------------------------------------
 
