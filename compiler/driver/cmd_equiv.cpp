@@ -24,6 +24,7 @@ struct EquivCmdOptions {
   std::string top;
   std::string outDir;
   bool coreOnly = false;
+  bool flat = false;
 };
 
 // The module M of a file that defines both M and M_core; "" if none.
@@ -73,6 +74,20 @@ int runEquiv(const EquivCmdOptions& o) {
     c = compileOrReport(o.common);
     if (!c.ok()) return 1;
   }
+  // --flat: the program's circuit against the flat program's (every `and` a
+  // cross product, --no-factor), both with the log selector.
+  CompiledProgram flat;
+  if (o.flat) {
+    if (!o.verilog.empty() || o.common.noFactor) {
+      std::cerr << "gapps equiv: --flat compares FILE's factored circuit with its flat one: give FILE, without "
+                   "--verilog or --no-factor\n";
+      return 2;
+    }
+    CommonOptions f = o.common;
+    f.noFactor = true;
+    flat = compileOrReport(f);
+    if (!flat.ok()) return 1;
+  }
 
   bool keep = !o.outDir.empty();
   std::string work = keep ? o.outDir : eda::makeTempDir("gapps-equiv-");
@@ -86,7 +101,21 @@ int runEquiv(const EquivCmdOptions& o) {
   if (!work.empty() && work.back() == '/') work.pop_back();
 
   std::vector<HdlPort> emittedPorts;
-  if (c.compilation) {
+  if (c.compilation && o.flat) {
+    EmittedDesign fl, fa;
+    if (!emitInto(flat, SelectorKind::Log, work + "/flat", fl) || !emitInto(c, SelectorKind::Log, work + "/factored", fa)) {
+      if (!keep) fs::remove_all(work, ec);
+      return 1;
+    }
+    module = fa.module;
+    a = {"flat", fl.verilog};
+    b = {"factored", fa.verilog};
+    what = fmt::format("{} (module {}): the flat program's circuit ({} pairs) vs the factored one ({} pairs in {} "
+                       "products), log selector",
+                       o.common.file, module, flat.design().pairs.size(), c.design().pairs.size(),
+                       c.design().products.size());
+    emittedPorts = fa.ports;
+  } else if (c.compilation) {
     EmittedDesign lin, log;
     if (!emitInto(c, SelectorKind::Linear, work + "/linear", lin) ||
         !emitInto(c, SelectorKind::Log, work + "/log", log)) {
@@ -163,6 +192,9 @@ void registerEquiv(CLI::App& app, int& exitCode) {
   sub->add_option("-o,--out-dir", o->outDir,
                   "keep the Verilog, yosys scripts and logs here (default: a temporary directory, removed when "
                   "everything is proved)");
+  sub->add_flag("--flat", o->flat,
+                "prove the factored circuit (LANGUAGE.md, \"Independent conjunctions\") equal to the flat "
+                "program's (--no-factor), where the flat one is small enough to build");
   sub->add_flag("--core-only", o->coreOnly, "prove the combinational core only, not the registered module");
   sub->callback([o, &exitCode] { exitCode = runEquiv(*o); });
 }

@@ -13,6 +13,18 @@ namespace gapps::driver {
 
 namespace {
 
+// The chosen pair of the flat program (`gapps reduce --flat`'s index), "-" if
+// none; where a factored program's flat index does not fit 63 bits, the tuple
+// of the tree's chosen pairs, "(k1 k2 ..)".
+std::string pairField(const EvalResult& r) {
+  if (r.pair == -1) return "-";
+  if (r.pair >= 0) return std::to_string(r.pair);
+  std::string t = "(";
+  for (size_t i = 0; i < r.chosen.size(); ++i) t += (i ? " " : "") + std::to_string(r.chosen[i]);
+  return t + ")";
+}
+
+
 struct EvalOptions {
   CommonOptions common;
   std::vector<std::string> assigns;
@@ -66,7 +78,13 @@ int runOne(const Program& p, const EvalOptions& o) {
   EvalResult r = ev.run(in);
   for (size_t f = 0; f < p.fields().size(); ++f)
     std::cout << p.fields()[f].name << "=" << ev.format(f, r.fields[f]) << "\n";
-  std::cout << "pair=" << (r.pair < 0 ? std::string("-") : std::to_string(r.pair)) << "\n";
+  std::cout << "pair=" << pairField(r) << "\n";
+  if (p.factored()) {
+    // The pairs of the tree chosen (`gapps reduce` numbers them): one per part.
+    std::string chosen;
+    for (uint32_t k : r.chosen) chosen += (chosen.empty() ? "" : " ") + std::to_string(k);
+    std::cout << "chosen=" << (chosen.empty() ? "-" : chosen) << "\n";
+  }
   std::cout << "error=" << (r.error ? "true" : "false") << "\n";
   return 0;
 }
@@ -121,7 +139,7 @@ int runCsv(const Program& p, const std::string& path) {
   for (const auto& in : rows) {
     EvalResult r = ev.run(in);
     for (size_t fi = 0; fi < p.fields().size(); ++fi) out += ev.format(fi, r.fields[fi]) + ",";
-    out += (r.pair < 0 ? std::string("-") : std::to_string(r.pair)) + "," + (r.error ? "true" : "false") + "\n";
+    out += pairField(r) + "," + (r.error ? "true" : "false") + "\n";
   }
   std::cout << out;
   return 0;

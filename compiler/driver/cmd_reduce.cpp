@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "driver/commands.h"
+#include "ir/flatten.h"
 
 namespace gapps::driver {
 
@@ -9,13 +10,29 @@ void registerReduce(CLI::App& app, int& exitCode) {
   // Shared with the callback, which the App owns: freed when the App is.
   auto opts = std::make_shared<CommonOptions>();
   auto optimize = std::make_shared<bool>(false);
+  auto flat = std::make_shared<bool>(false);
   CLI::App* sub = app.add_subcommand("reduce", "reduce a program to its condition-action pairs and print them");
   addCommonOptions(sub, *opts);
   sub->add_flag("-O,--optimize", *optimize, "print the program -O makes (dead pairs and implied conjuncts dropped)");
-  sub->callback([opts, optimize, &exitCode] {
+  sub->add_flag("--flat", *flat,
+                "print the flat list of a factored program: every combination of every product's parts, in "
+                "LANGUAGE.md's order (the indices `gapps eval` gives), subject to --max-pairs");
+  sub->callback([opts, optimize, flat, &exitCode] {
     CompiledProgram c = compileOrReport(*opts, *optimize);
     if (!c.ok()) {
       exitCode = 1;
+      return;
+    }
+    if (*flat) {
+      Program listed;
+      std::string why;
+      if (!flattenProgram(c.design(), opts->maxPairs, &listed, &why)) {
+        std::cerr << opts->file << ": error: " << why << "\n" << failureEpilogue(1);
+        exitCode = 1;
+        return;
+      }
+      std::cout << printProgram(listed, c.sources());
+      exitCode = 0;
       return;
     }
     std::cout << printProgram(c.design(), c.sources());

@@ -1,0 +1,191 @@
+// Independent conjunctions (LANGUAGE.md, "Independent conjunctions"): the
+// factored program means what the flat one does. Random programs of
+// gapps-gen's `factor` and `bench-factor` kinds (every case: disjoint fields,
+// equal constants, mergeability true, custom merges, clashing values, shared
+// bindings, products in prio/or/not) are reduced both ways and evaluated on the
+// corners and random vectors: the same outputs and error everywhere, and the
+// factored evaluator's flat index is the one of the list ir/flatten.h makes.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "gen.h"
+#include "ir/flatten.h"
+#include "test_util.h"
+
+namespace gapps {
+namespace {
+
+using testing::compile;
+
+CompileOptions flatOptions() {
+  CompileOptions o;
+  o.reduce.factor = false;
+  return o;
+}
+
+// Corners (each input at its extremes and 0) and then random vectors.
+std::vector<std::vector<i128>> vectorsFor(const Program& p, int n, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<std::vector<i128>> out;
+  const auto& ins = p.inputs();
+  std::vector<i128> mid(ins.size(), 0);
+  out.push_back(mid);
+  for (size_t i = 0; i < ins.size(); ++i) {
+    ValueType t = ins[i].type.valueType();
+    for (i128 v : {t.lo, t.hi}) {
+      std::vector<i128> x = mid;
+      x[i] = v;
+      out.push_back(x);
+    }
+  }
+  for (int k = 0; k < n; ++k) {
+    std::vector<i128> x;
+    for (const InputDecl& in : ins) {
+      ValueType t = in.type.valueType();
+      const uint64_t span = static_cast<uint64_t>(t.hi - t.lo) + 1;
+      x.push_back(t.lo + static_cast<i128>(rng() % span));
+    }
+    out.push_back(x);
+  }
+  return out;
+}
+
+// The factored and the flat reduction of `text` agree on every vector.
+// Returns the number of products, for the caller's coverage count.
+size_t expectSameMeaning(const std::string& text, uint64_t seed) {
+  auto fa = compile(text);
+  auto fl = compile(text, flatOptions());
+  EXPECT_TRUE(fa->ok()) << fa->diags.render() << text;
+  EXPECT_TRUE(fl->ok()) << fl->diags.render() << text;
+  if (!fa->ok() || !fl->ok()) return 0;
+  const Program& a = *fa->program;
+  const Program& b = *fl->program;
+  EXPECT_FALSE(b.factored());
+  Program listed;
+  std::string why;
+  const bool small = flattenProgram(a, 200000, &listed, &why);
+  Evaluator ea(a), eb(b);
+  std::optional<Evaluator> el;
+  if (small) el.emplace(listed);
+  for (const auto& v : vectorsFor(a, 400, seed)) {
+    EvalResult ra = ea.run(v), rb = eb.run(v);
+    EXPECT_EQ(ra.error, rb.error) << text;
+    EXPECT_EQ(ra.fields, rb.fields) << text;
+    EXPECT_EQ(ra.error, ra.chosen.empty());
+    if (el) {
+      EvalResult rl = el->run(v);
+      EXPECT_EQ(rl.fields, ra.fields);
+      EXPECT_EQ(rl.pair, ra.pair) << "the flat index of the factored evaluator";
+    }
+    if (::testing::Test::HasFailure()) return 0;
+  }
+  return a.products.size();
+}
+
+TEST(Factor, RandomProgramsMeanWhatTheirFlatProgramMeans) {
+  size_t factored = 0, programs = 0;
+  for (uint64_t seed = 1; seed <= 120; ++seed) {
+    gen::Options o;
+    o.kind = gen::Kind::Factor;
+    o.seed = seed;
+    o.size = 1 + static_cast<int>(seed % 4);
+    const size_t n = expectSameMeaning(gen::generate(o), seed);
+    if (::testing::Test::HasFailure()) return;
+    factored += n > 0;
+    ++programs;
+  }
+  // The generator's mix must exercise both paths: products kept and expanded.
+  EXPECT_GT(factored, programs / 4);
+  EXPECT_LT(factored, programs);
+}
+
+TEST(Factor, IndependentGoalsAreOneProductOfTheirAlternatives) {
+  for (int m = 2; m <= 6; ++m) {
+    const std::string text = gen::benchFactor(static_cast<uint64_t>(m), m);
+    auto c = compile(text);
+    ASSERT_TRUE(c->ok()) << c->diags.render();
+    const Program& p = *c->program;
+    ASSERT_EQ(p.products.size(), 1u);
+    EXPECT_EQ(p.products[0].parts.size(), static_cast<size_t>(m));
+    EXPECT_EQ(p.pairs.size(), static_cast<size_t>(4 * m));
+    uint64_t flat = 1;
+    for (int i = 0; i < m; ++i) flat *= 4;
+    EXPECT_EQ(flatCount(p, p.top), flat);
+    expectSameMeaning(text, static_cast<uint64_t>(m));
+  }
+}
+
+TEST(Factor, ThirtyGoalsReduceWithinTheDefaultLimit) {
+  // 4^30 = 2^60 flat pairs; --max-pairs counts the factored ones.
+  auto c = compile(gen::benchFactor(30, 30));
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  EXPECT_EQ(c->program->pairs.size(), 120u);
+  EXPECT_EQ(flatCount(*c->program, c->program->top), uint64_t{1} << 60);
+  Evaluator e(*c->program);
+  EvalResult r = e.run(std::vector<i128>(30, 0));
+  EXPECT_FALSE(r.error);
+  EXPECT_EQ(r.chosen.size(), 30u);
+  EXPECT_GE(r.pair, 0);
+  EXPECT_LT(r.pair, int64_t{1} << 60);
+  CompileOptions small;
+  small.reduce.maxPairs = 1000;
+  EXPECT_TRUE(compile(gen::benchFactor(30, 30), small)->ok());
+  Program listed;
+  std::string why;
+  EXPECT_FALSE(flattenProgram(*c->program, 1000000, &listed, &why));
+  EXPECT_NE(why.find("past --max-pairs"), std::string::npos) << why;
+  // 4^33 = 2^66: the flat count saturates and the flat index does not fit.
+  auto d = compile(gen::benchFactor(33, 33));
+  ASSERT_TRUE(d->ok());
+  EXPECT_EQ(flatCount(*d->program, d->program->top), UINT64_MAX);
+  EvalResult rd = Evaluator(*d->program).run(std::vector<i128>(33, 100));
+  EXPECT_EQ(rd.pair, -2);  // the tuple in `chosen` says
+  EXPECT_EQ(rd.chosen.size(), 33u);
+}
+
+const char* kDecls =
+    "(module t) (declare-inputs (x (int 8)) (y (int 8)) (b bool))\n"
+    "(declare-action-vector (f (int 8)) (g (int 8)) (s string))\n";
+
+TEST(Factor, CoupledConjunctionsStayFlat) {
+  // Different constants on a shared field: an unmergeable combination is
+  // dropped, so the true pairs are not the product of the sides'.
+  auto c = compile(std::string(kDecls) +
+                   "(top-goal (and (if (< x 0) (do f 1) (do f 2)) (if (< y 0) (and (do g 1) (do f 1)) (if b (do g 2) (do g 3)))))");
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  EXPECT_FALSE(c->program->factored());
+  // A shared binding: the second goal reads what the first bound.
+  auto d = compile(std::string(kDecls) +
+                   "(defgoalr (ach (n 1)) (if (< x 0) (do f 1) (do f 2)))\n(defgoalr (ach (n 2)) (if (< y 0) (do f 3) (do f 4)))\n"
+                   "(defgoalr (ach (m 1)) (if b (do g 1) (if (< y 0) (do g 2) (do g 5))))\n"
+                   "(defgoalr (ach (m 2)) (if b (do g 3) (if (< x 0) (do g 4) (do g 6))))\n"
+                   "(top-goal (and (ach (n ?k)) (ach (m ?k))))");
+  ASSERT_TRUE(d->ok()) << d->diags.render();
+  EXPECT_FALSE(d->program->factored());
+  // Independent: kept, with a string field set by one side only.
+  auto e = compile(std::string(kDecls) +
+                   "(top-goal (and (if (< x 0) (do f 1) (do f 2)) (if (< y 0) (do s \"a\") (if b (do s \"b\") (do g 3)))))");
+  ASSERT_TRUE(e->ok()) << e->diags.render();
+  EXPECT_TRUE(e->program->factored());
+  expectSameMeaning(std::string(kDecls) +
+                        "(top-goal (and (if (< x 0) (do f 1) (do f 2)) (if (< y 0) (do s \"a\") (if b (do s \"b\") (do g 3)))))",
+                    7);
+}
+
+TEST(Factor, ReducePrintsTheTreeAndFlatPrintsTheList) {
+  auto c = compile(std::string(kDecls) +
+                   "(top-goal (and (if (< x 0) (do f 1) (do f 2)) (if (< y 0) (do g 1) (if b (do g 2) (do g 3)))))");
+  ASSERT_TRUE(c->ok());
+  const std::string tree = printProgram(*c->program, c->sources);
+  EXPECT_NE(tree.find("product of 2 parts, 6 flat pairs"), std::string::npos) << tree;
+  EXPECT_NE(tree.find("5 pairs in 1 product (6 flat pairs)"), std::string::npos) << tree;
+  Program listed;
+  std::string why;
+  ASSERT_TRUE(flattenProgram(*c->program, 100, &listed, &why));
+  EXPECT_EQ(listed.pairs.size(), 6u);
+  EXPECT_NE(printProgram(listed, c->sources).find("6 pairs"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace gapps
