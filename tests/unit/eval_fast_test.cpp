@@ -12,6 +12,7 @@
 
 #include "pipeline/compile.h"
 #include "ir/eval.h"
+#include "ir/flatten.h"
 #include "ir/ops.h"
 #include "gen.h"
 
@@ -192,6 +193,15 @@ void expectSameResult(const EvalResult& got, const EvalResult& want, const char*
 // entry points; and after runAll, value() of every node a pair needs.
 void checkProgram(const Program& p, std::mt19937_64& rng, int vectors) {
   Evaluator ev(p);
+  // A factored program against the plain interpreter of its flat list (whose
+  // DAG extends p's: the node ids agree), the list whose index ev reports.
+  Program listed;
+  const Program* ref = &p;
+  if (p.factored()) {
+    std::string why;
+    ASSERT_TRUE(flattenProgram(p, 1u << 20, &listed, &why)) << why;
+    ref = &listed;
+  }
   EvalResult reused;
   std::vector<i128> vals;
   for (int i = 0; i < vectors; ++i) {
@@ -201,7 +211,7 @@ void checkProgram(const Program& p, std::mt19937_64& rng, int vectors) {
       std::vector<i128> c = valuesOf(t, rng, 1);
       in.push_back(rng() % 3 == 0 ? c[rng() % (c.size() - 1)] : c.back());
     }
-    EvalResult want = reference(p, in, vals);
+    EvalResult want = reference(*ref, in, vals);
     expectSameResult(ev.run(in), want, "run");
     ev.run(in, reused);
     expectSameResult(reused, want, "run into a reused result");

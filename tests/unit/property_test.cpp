@@ -54,6 +54,7 @@
 
 #include "pipeline/compile.h"
 #include "ir/eval.h"
+#include "ir/flatten.h"
 #include "gen.h"
 
 namespace {
@@ -732,7 +733,7 @@ std::string inputText(const gen::RandomProgram& p, const std::vector<i128>& in) 
 TEST(Property, ChosenActionLeadsToTopGoalAndErrorIsExact) {
   const int programs = envInt("GAPPS_PROPERTY_PROGRAMS", kDefaultPrograms);
   const int firstSeed = envInt("GAPPS_PROPERTY_SEED", 1);
-  int evaluations = 0, chosenChecked = 0, allPairsChecked = 0, failures = 0, nonEmpty = 0, prioDecisions = 0;
+  int evaluations = 0, chosenChecked = 0, allPairsChecked = 0, failures = 0, nonEmpty = 0, prioDecisions = 0, factoredPrograms = 0;
   int ran = 0;
   for (int i = 0; i < programs && failures < 5; ++i, ++ran) {
     const uint64_t seed = static_cast<uint64_t>(firstSeed + i);
@@ -746,9 +747,18 @@ TEST(Property, ChosenActionLeadsToTopGoalAndErrorIsExact) {
       ++failures;
       continue;
     }
-    const Program& prog = *c->program;
+    // A factored program (products kept, LANGUAGE.md "Independent
+    // conjunctions") is evaluated on its tree; the checks below read the flat
+    // list of pairs, ir/flatten.h's, whose indices the evaluator reports.
+    Program listed;
+    if (c->program->factored()) {
+      std::string why;
+      ASSERT_TRUE(flattenProgram(*c->program, 1u << 20, &listed, &why)) << where << ": " << why;
+      ++factoredPrograms;
+    }
+    const Program& prog = c->program->factored() ? listed : *c->program;
     nonEmpty += !prog.pairs.empty();
-    Evaluator ev(prog);
+    Evaluator ev(*c->program);
     Interp interp(model, prog);
     const bool prio = hasPrio(*model.top) || std::any_of(model.rules.begin(), model.rules.end(),
                                                          [](const gen::Rule& r) { return hasPrio(*r.body); });
@@ -838,7 +848,8 @@ TEST(Property, ChosenActionLeadsToTopGoalAndErrorIsExact) {
   EXPECT_GE(nonEmpty * 10, ran * 7) << "too many random programs reduce to nothing";
   EXPECT_GE(chosenChecked * 4, evaluations) << "too few inputs choose a pair: " << chosenChecked << "/" << evaluations;
   EXPECT_GT(prioDecisions, 0);
-  std::cout << "[property] " << ran << " programs, " << evaluations << " evaluations, " << chosenChecked
+  EXPECT_GT(factoredPrograms, 0) << "no random program kept a product: the tree goes unchecked";
+  std::cout << "[property] " << ran << " programs (" << factoredPrograms << " factored), " << evaluations << " evaluations, " << chosenChecked
             << " chosen actions and " << allPairsChecked << " further true pairs checked, " << prioDecisions
             << " prio decisions\n";
 }

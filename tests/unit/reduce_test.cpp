@@ -248,17 +248,24 @@ TEST(Limits, CycleUpToRenaming) {
 }
 
 TEST(Limits, PairLimitNamesTheGoal) {
-  CompileOptions o;
-  o.reduce.maxPairs = 100;
-  std::string e = reduceErr(prog(R"(
+  const std::string text = prog(R"(
     (defgoalr (ach ten) (or (do a 0) (do a 1) (do a 2) (do a 3) (do a 4) (do a 5) (do a 6) (do a 7) (do a 8) (do a 9)))
     (defgoalr (ach tenb) (or (do b 0) (do b 1) (do b 2) (do b 3) (do b 4) (do b 5) (do b 6) (do b 7) (do b 8) (do b 9)))
     (defgoalr (ach tens) (or (do s "0") (do s "1") (do s "2") (do s "3") (do s "4") (do s "5") (do s "6")))
     (top-goal (and (and (ach ten) (ach tenb)) (ach tens)))
-  )"),
-                            o);
+  )");
+  CompileOptions o;
+  o.reduce.maxPairs = 100;
+  o.reduce.factor = false;  // the flat program: 700 pairs
+  std::string e = reduceErr(text, o);
   EXPECT_NE(e.find("grows past 100 pairs (--max-pairs)"), std::string::npos) << e;
   EXPECT_NE(e.find("(and (and (ach ten) (ach tenb)) (ach tens))"), std::string::npos) << e;
+  // Factored (the sides set different fields): 27 pairs in one product, within the limit.
+  o.reduce.factor = true;
+  auto c = gapps::testing::compile(text, o);
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  EXPECT_EQ(c->program->pairs.size(), 27u);
+  EXPECT_EQ(c->program->products.size(), 1u);
 }
 
 TEST(Simplify, FalseConditionsDropPairs) {
