@@ -39,7 +39,7 @@ gapps_library(gapps_reduce
           reduce/goals.cpp reduce/merge.cpp reduce/product.cpp reduce/finish.cpp
   PUBLIC gapps_ir)
 gapps_library(gapps_analysis
-  SOURCES analysis/smt.cpp analysis/check.cpp analysis/optimize.cpp
+  SOURCES analysis/smt.cpp analysis/check.cpp analysis/equivalent.cpp analysis/optimize.cpp
   PUBLIC gapps_ir ${Z3_LIB})
 target_include_directories(gapps_analysis PUBLIC ${Z3_INCLUDE_DIR})
 gapps_library(gapps_verilog

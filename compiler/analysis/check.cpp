@@ -1,27 +1,34 @@
 // `gapps check`: completeness, dead pairs and empty goals, decided by Z3 (see check.h).
 //
-// Three incremental solvers over one encoding of the program (smt.h):
-//   prefix   h_k -> c_k for every pair, and ¬c_j added for each pair j once it
-//            has been looked at, in order. Pair k can be chosen iff
-//            sat(prefix; assuming h_k); some input has no pair iff prefix alone
-//            is sat at the end. One assumption per query, and what the solver
-//            learns carries over from pair to pair.
-//   guarded  g_j -> ¬c_j for every pair looked at: it explains a dead pair k.
-//            The g_j in the unsat core of (g_0 .. g_{k-1}, h_k) name earlier
-//            pairs that cover pair k; deletion makes the set smaller (a core
-//            need not be minimal), each test a query on `scratch`.
-//   scratch  push/pop: c_k alone (unsat: the condition is unsatisfiable) and
-//            c_k with a few ¬c_j, so that these cost the size of those pairs
-//            and not of the program (a sat answer on the big solvers costs a
-//            model of the whole formula). An earlier pair with the identical
-//            condition (the same DAG node) is reported without asking.
-// Cost: n + 1 queries, plus up to 2 + kMinimize per dead pair explained.
+// The program's tree is walked depth first, each block with its context R
+// (check.h); a flat program is one block, R true. Three incremental solvers
+// over one encoding of the program (smt.h, TreeTerms for valid and dom):
+//   prefix   h_k -> c_k for every pair, and ¬valid(j) for each item j once it
+//            has been looked at, in order, under the literal r_B -> R_B of its
+//            block B (plain assertions in the top block). Pair k can be chosen
+//            iff sat(prefix; assuming r_B, h_k); some input has no pair iff
+//            prefix alone is sat at the end. What the solver learns carries
+//            over from pair to pair.
+//   guarded  g_j -> ¬valid(j) for every item looked at: it explains a dead
+//            pair k. The g_j in the unsat core of (g of the earlier items of
+//            k's block, r_B, h_k) name items that cover pair k; deletion makes
+//            the set smaller (a core need not be minimal), each test a query
+//            on `scratch`.
+//   scratch  push/pop: R ∧ c_k alone (unsat: the condition is unsatisfiable
+//            there) and with a few ¬valid(j), so that these cost the size of
+//            those items and not of the program (a sat answer on the big
+//            solvers costs a model of the whole formula). An earlier pair of
+//            the block with the identical condition (the same DAG node) is
+//            reported without asking.
+// Cost: pairs + 1 queries, plus up to 2 + kMinimize per dead pair explained;
+// the formulas are linear in the tree (each R shares its parent's term).
 #include "analysis/check.h"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <set>
 
 #include "ir/eval.h"
@@ -92,101 +99,199 @@ std::string formatInputs(const Program& p, const std::vector<i128>& in) {
   return s;
 }
 
+namespace {
+
+// The analysis of one program's tree, block by block, depth first (see the
+// banner). A block's scope: its context R as a term (true for the top), a
+// literal standing for it in `prefix` and `guarded` (none for the top, whose
+// items' ¬valid are plain assertions), and the innermost product it is a part of.
+struct Scope {
+  std::optional<z3::expr> lit;
+  z3::expr ctxTerm;
+  int product;
+};
+
+class Checker {
+public:
+  Checker(const Program& p, const CheckOptions& o, CheckResult& r)
+      : p_(p), r_(r), enc_(ctx_, p.dag, makeInputVars(ctx_, *p.module)), tree_(enc_, p), prefix_(ctx_),
+        guarded_(ctx_), scratch_(ctx_), none_(ctx_), ev_(p) {
+    if (o.timeoutMs)
+      for (z3::solver* sv : {&prefix_, &guarded_, &scratch_}) sv->set("timeout", o.timeoutMs);
+    cond_.resize(p.pairs.size());
+    g_.resize(p.pairs.size());
+    gProduct_.resize(p.products.size());
+  }
+
+  void run() {
+    block(tree_.top(), Scope{std::nullopt, ctx_.bool_val(true), -1});
+    // Every top item's ¬valid is asserted: some input has no pair iff sat.
+    z3::check_result a = ask(prefix_, none_, r_);
+    if (a == z3::unsat) {
+      r_.complete = Verdict::Holds;
+    } else if (a == z3::sat) {
+      r_.complete = Verdict::Fails;
+      r_.counterexample = enc_.inputVector(prefix_.get_model());
+      if (!ev_.run(r_.counterexample).error)
+        r_.internalErrors.push_back(fmt::format("the solver says no condition holds for {}, the evaluator disagrees",
+                                                formatInputs(p_, r_.counterexample)));
+    }
+  }
+
+private:
+  // ¬valid(it) in `prefix` once it has been looked at, under the scope's literal.
+  void assertFailed(const Scope& s, const z3::expr& notValid) {
+    prefix_.add(s.lit ? z3::implies(*s.lit, notValid) : notValid);
+  }
+  z3::expr guard(const Item& it) { return it.kind == Item::PairItem ? *g_[it.index] : *gProduct_[it.index]; }
+
+  void block(const Block& b, const Scope& s) {
+    z3::expr before = ctx_.bool_val(true);  // ¬valid of the items so far, for a part's context
+    for (size_t pos = 0; pos < b.items.size(); ++pos) {
+      const Item& it = b.items[pos];
+      if (it.kind == Item::PairItem)
+        pair(b, pos, s);
+      else
+        product(it.index, s, before);
+      before = before && !tree_.valid(it);
+    }
+  }
+
+  // Part m of product k at a place whose context is R ∧ before: R ∧ before ∧
+  // cond ∧ the other parts' domains. Each part is a block of its own.
+  void product(uint32_t k, const Scope& s, const z3::expr& before) {
+    const Product& pd = p_.products[k];
+    for (size_t m = 0; m < pd.parts.size(); ++m) {
+      z3::expr_vector c(ctx_);
+      c.push_back(s.ctxTerm);
+      c.push_back(before);
+      c.push_back(enc_.boolean(pd.cond));
+      for (size_t j = 0; j < pd.parts.size(); ++j)
+        if (j != m) c.push_back(tree_.partDom(k, j));
+      z3::expr term = z3::mk_and(c);
+      z3::expr lit = ctx_.bool_const(fmt::format("r!{}.{}", k, m).c_str());
+      prefix_.add(z3::implies(lit, term));
+      guarded_.add(z3::implies(lit, term));
+      block(pd.parts[m], Scope{lit, term, static_cast<int>(k)});
+    }
+    const z3::expr notValid = !tree_.valid({Item::ProductItem, k});
+    gProduct_[k] = ctx_.bool_const(fmt::format("g!*{}", k).c_str());
+    assertFailed(s, notValid);
+    guarded_.add(z3::implies(*gProduct_[k], notValid));
+  }
+
+  // sat(R ∧ c_k ∧ ¬valid(j) for j in js), on the scratch solver: its cost is
+  // that of these items, not of the program.
+  z3::check_result coverQuery(const Scope& s, size_t k, const std::vector<Item>& js) {
+    scratch_.push();
+    if (s.lit) scratch_.add(s.ctxTerm);
+    scratch_.add(*cond_[k]);
+    for (const Item& j : js) scratch_.add(!tree_.valid(j));
+    z3::check_result a = ask(scratch_, none_, r_);
+    scratch_.pop();
+    return a;
+  }
+
+  void pair(const Block& b, size_t pos, const Scope& s) {
+    const size_t k = b.items[pos].index;
+    PairCheck& pc = r_.pairs[k];
+    pc.product = s.product;
+    cond_[k] = enc_.boolean(p_.pairs[k].cond);
+    g_[k] = ctx_.bool_const(fmt::format("g!{}", k).c_str());
+    z3::expr hk = ctx_.bool_const(fmt::format("h!{}", k).c_str());
+    prefix_.add(z3::implies(hk, *cond_[k]));
+    z3::expr_vector as(ctx_);
+    if (s.lit) as.push_back(*s.lit);
+    as.push_back(hk);
+    z3::check_result a = ask(prefix_, as, r_);
+    if (a == z3::sat) {
+      pc.status = PairStatus::Live;
+      pc.witness = enc_.inputVector(prefix_.get_model());
+      EvalResult er = ev_.run(pc.witness);
+      if (std::find(er.chosen.begin(), er.chosen.end(), k) == er.chosen.end())
+        r_.internalErrors.push_back(
+            p_.factored() ? fmt::format("the solver says {} chooses pair [{}], the evaluator chooses {}",
+                                        formatInputs(p_, pc.witness), k,
+                                        er.chosen.empty() ? std::string("none")
+                                                          : pairList({er.chosen.begin(), er.chosen.end()}))
+                          : fmt::format("the solver says {} chooses pair [{}], the evaluator says pair {}",
+                                        formatInputs(p_, pc.witness), k, er.pair));
+    } else if (a == z3::unsat) {
+      explainDead(b, pos, s, hk);
+    }
+    assertFailed(s, !*cond_[k]);
+    guarded_.add(z3::implies(*g_[k], !*cond_[k]));
+  }
+
+  // Pair k (item pos of b) is never chosen: why. Unsat, or the earlier items
+  // of its block that cover it.
+  void explainDead(const Block& b, size_t pos, const Scope& s, const z3::expr& hk) {
+    const size_t k = b.items[pos].index;
+    PairCheck& pc = r_.pairs[k];
+    pc.status = PairStatus::Shadowed;
+    // An earlier pair with the very same condition is the clearest reason.
+    for (size_t i = 0; i < pos && pc.shadowers.empty() && pc.status == PairStatus::Shadowed; ++i) {
+      const Item& j = b.items[i];
+      if (j.kind == Item::PairItem && p_.pairs[j.index].cond == p_.pairs[k].cond) {
+        if (r_.pairs[j.index].status == PairStatus::Unsat)
+          pc.status = PairStatus::Unsat;
+        else
+          pc.shadowers.push_back(j.index);
+      }
+    }
+    if (pc.status != PairStatus::Shadowed || !pc.shadowers.empty()) return;
+    if (explained_++ >= kExplain) {
+      pc.status = PairStatus::Dead;
+      return;
+    }
+    if (coverQuery(s, k, {}) == z3::unsat) {
+      pc.status = PairStatus::Unsat;
+      return;
+    }
+    // The guards in an unsat core name earlier items that cover this pair.
+    z3::expr_vector ga(ctx_);
+    for (size_t i = 0; i < pos; ++i) ga.push_back(guard(b.items[i]));
+    if (s.lit) ga.push_back(*s.lit);
+    ga.push_back(hk);
+    guarded_.add(z3::implies(hk, *cond_[k]));
+    std::vector<Item> cover;
+    if (ask(guarded_, ga, r_) == z3::unsat) {
+      std::set<unsigned> core;
+      for (const z3::expr& e : guarded_.unsat_core()) core.insert(e.id());
+      for (size_t i = 0; i < pos; ++i)
+        if (core.count(guard(b.items[i]).id())) cover.push_back(b.items[i]);
+    }
+    // Z3's cores need not be minimal: drop members while the rest still
+    // covers the pair (at most kMinimize queries).
+    for (size_t i = std::min(cover.size(), kMinimize); i-- > 0 && cover.size() > 1;) {
+      std::vector<Item> rest = cover;
+      rest.erase(rest.begin() + static_cast<long>(i));
+      if (coverQuery(s, k, rest) == z3::unsat) cover = rest;
+    }
+    for (const Item& j : cover) (j.kind == Item::PairItem ? pc.shadowers : pc.shadowerProducts).push_back(j.index);
+  }
+
+  const Program& p_;
+  CheckResult& r_;
+  z3::context ctx_;
+  SmtEncoder enc_;
+  TreeTerms tree_;
+  // `prefix` decides, `guarded` names the covering items, `scratch` (push/pop)
+  // answers the small questions about a few items only.
+  z3::solver prefix_, guarded_, scratch_;
+  const z3::expr_vector none_;
+  Evaluator ev_;
+  size_t explained_ = 0;
+  std::vector<std::optional<z3::expr>> cond_, g_, gProduct_;
+};
+
+}  // namespace
+
 CheckResult checkProgram(const Program& p, const CheckOptions& o) {
   auto t0 = std::chrono::steady_clock::now();
   CheckResult r;
-  const size_t n = p.pairs.size();
-  r.pairs.resize(n);
-
-  z3::context ctx;
-  SmtEncoder enc(ctx, p.dag, makeInputVars(ctx, *p.module));
-  // `prefix` decides, `guarded` names the covering pairs, `scratch` (push/pop)
-  // answers the small questions about a few pairs only, so that their cost
-  // does not grow with the program.
-  z3::solver prefix(ctx), guarded(ctx), scratch(ctx);
-  if (o.timeoutMs)
-    for (z3::solver* sv : {&prefix, &guarded, &scratch}) sv->set("timeout", o.timeoutMs);
-  std::vector<z3::expr> cond, g;
-  const z3::expr_vector none(ctx);
-  // sat(c_k ∧ ¬c_j for j in js), on the scratch solver.
-  auto coverQuery = [&](size_t k, const std::vector<size_t>& js) {
-    scratch.push();
-    scratch.add(cond[k]);
-    for (size_t j : js) scratch.add(!cond[j]);
-    z3::check_result a = ask(scratch, none, r);
-    scratch.pop();
-    return a;
-  };
-
-  Evaluator ev(p);
-  size_t explained = 0;
-  for (size_t k = 0; k < n; ++k) {
-    PairCheck& pc = r.pairs[k];
-    cond.push_back(enc.boolean(p.pairs[k].cond));
-    g.push_back(ctx.bool_const(fmt::format("g!{}", k).c_str()));
-    z3::expr hk = ctx.bool_const(fmt::format("h!{}", k).c_str());
-    prefix.add(z3::implies(hk, cond[k]));
-    z3::expr_vector as(ctx);
-    as.push_back(hk);
-    z3::check_result a = ask(prefix, as, r);
-    if (a == z3::sat) {
-      pc.status = PairStatus::Live;
-      pc.witness = enc.inputVector(prefix.get_model());
-      EvalResult er = ev.run(pc.witness);
-      if (er.pair != static_cast<int>(k))
-        r.internalErrors.push_back(fmt::format("the solver says {} chooses pair [{}], the evaluator says pair {}",
-                                               formatInputs(p, pc.witness), k, er.pair));
-    } else if (a == z3::unsat) {
-      pc.status = PairStatus::Shadowed;
-      // An earlier pair with the very same condition is the clearest reason.
-      for (size_t j = 0; j < k && pc.shadowers.empty() && pc.status == PairStatus::Shadowed; ++j)
-        if (p.pairs[j].cond == p.pairs[k].cond) {
-          if (r.pairs[j].status == PairStatus::Unsat)
-            pc.status = PairStatus::Unsat;
-          else
-            pc.shadowers.push_back(j);
-        }
-      if (pc.status == PairStatus::Shadowed && pc.shadowers.empty() && explained++ >= kExplain) {
-        pc.status = PairStatus::Dead;
-      } else if (pc.status == PairStatus::Shadowed && pc.shadowers.empty()) {
-        if (coverQuery(k, {}) == z3::unsat) {
-          pc.status = PairStatus::Unsat;
-        } else {
-          // The g_j in an unsat core name earlier pairs that cover this one.
-          z3::expr_vector ga(ctx);
-          for (size_t j = 0; j < k; ++j) ga.push_back(g[j]);
-          ga.push_back(hk);
-          guarded.add(z3::implies(hk, cond[k]));
-          if (ask(guarded, ga, r) == z3::unsat) {
-            std::set<unsigned> core;
-            for (const z3::expr& e : guarded.unsat_core()) core.insert(e.id());
-            for (size_t j = 0; j < k; ++j)
-              if (core.count(g[j].id())) pc.shadowers.push_back(j);
-          }
-          // Z3's cores need not be minimal: drop members while the rest still
-          // covers the pair (at most kMinimize queries).
-          for (size_t i = std::min(pc.shadowers.size(), kMinimize); i-- > 0 && pc.shadowers.size() > 1;) {
-            std::vector<size_t> rest = pc.shadowers;
-            rest.erase(rest.begin() + static_cast<long>(i));
-            if (coverQuery(k, rest) == z3::unsat) pc.shadowers = rest;
-          }
-        }
-      }
-    }
-    prefix.add(!cond[k]);
-    guarded.add(z3::implies(g[k], !cond[k]));
-  }
-
-  z3::check_result a = ask(prefix, none, r);
-  if (a == z3::unsat) {
-    r.complete = Verdict::Holds;
-  } else if (a == z3::sat) {
-    r.complete = Verdict::Fails;
-    r.counterexample = enc.inputVector(prefix.get_model());
-    if (!ev.run(r.counterexample).error)
-      r.internalErrors.push_back(fmt::format("the solver says no condition holds for {}, the evaluator disagrees",
-                                             formatInputs(p, r.counterexample)));
-  }
+  r.pairs.resize(p.pairs.size());
+  Checker(p, o, r).run();
 
   std::set<std::pair<Loc, std::string>> seen;
   for (const EmptyGoal& e : p.emptyGoals)
@@ -201,8 +306,14 @@ std::string formatCheck(const Program& p, const SourceManager& sm, const CheckRe
   std::string out;
   const std::string top = sm.format(p.module->topLoc);
   std::vector<std::string> names = p.inputNames();
-  out += fmt::format("{}: checking '{}': {} pair{} over {} input{} ({})\n", p.module->mainFile, p.module->name,
-                     p.pairs.size(), p.pairs.size() == 1 ? "" : "s", p.inputs().size(),
+  std::string tree;
+  if (p.factored()) {
+    const uint64_t flat = flatCount(p, p.top);
+    tree = fmt::format(" in {} product{} ({} flat pairs)", p.products.size(), p.products.size() == 1 ? "" : "s",
+                       flat == UINT64_MAX ? std::string("over 2^64") : std::to_string(flat));
+  }
+  out += fmt::format("{}: checking '{}': {} pair{}{} over {} input{} ({})\n", p.module->mainFile, p.module->name,
+                     p.pairs.size(), p.pairs.size() == 1 ? "" : "s", tree, p.inputs().size(),
                      p.inputs().size() == 1 ? "" : "s", solverVersion());
   switch (r.complete) {
     case Verdict::Holds:
@@ -239,28 +350,38 @@ std::string formatCheck(const Program& p, const SourceManager& sm, const CheckRe
   for (size_t k = 0; k < r.pairs.size(); ++k) {
     const PairCheck& pc = r.pairs[k];
     const std::string at = sm.format(p.pairs[k].origin.formLoc);
+    // A pair in a part of a product is analysed where that part can be
+    // chosen, against the earlier items of its part (check.h).
+    const bool inPart = pc.product >= 0;
+    const std::string where = inPart ? fmt::format(" in product [*{}]", pc.product) : "";
+    std::string covers = pairList(pc.shadowers);
+    for (size_t j : pc.shadowerProducts) covers += fmt::format("{}[*{}]", covers.empty() ? "" : ", ", j);
+    const size_t nCovers = pc.shadowers.size() + pc.shadowerProducts.size();
+    const char* coverWhat = pc.shadowerProducts.empty() ? (nCovers == 1 ? "earlier pair" : "one of the earlier pairs")
+                            : nCovers == 1              ? "earlier product"
+                                                        : "one of the earlier items";
     if (pc.status == PairStatus::Unsat)
-      out += fmt::format("{}: warning: pair [{}] can never be chosen: its condition is unsatisfiable\n  {}\n", at, k,
-                         pairLine(k)) +
+      out += fmt::format("{}: warning: pair [{}] can never be chosen: its condition is unsatisfiable{}\n  {}\n", at, k,
+                         inPart ? fmt::format(" where product [*{}] can apply", pc.product) : "", pairLine(k)) +
              origin(k);
-    else if (pc.status == PairStatus::Shadowed && pc.shadowers.size() == 1 &&
+    else if (pc.status == PairStatus::Shadowed && nCovers == 1 && pc.shadowers.size() == 1 &&
              p.pairs[pc.shadowers[0]].cond == p.pairs[k].cond)
       out += fmt::format("{}: warning: pair [{}] can never be chosen: pair [{}] has the same condition\n  {}\n", at, k,
                          pc.shadowers[0], pairLine(k)) +
              origin(k);
-    else if (pc.status == PairStatus::Dead || (pc.status == PairStatus::Shadowed && pc.shadowers.empty()))
+    else if (pc.status == PairStatus::Dead || (pc.status == PairStatus::Shadowed && nCovers == 0))
       out += fmt::format(
-                 "{}: warning: pair [{}] can never be chosen: wherever its condition holds, an earlier pair's "
+                 "{}: warning: pair [{}] can never be chosen: wherever its condition holds{}, an earlier {} "
                  "holds too{}\n  {}\n",
-                 at, k, pc.status == PairStatus::Dead ? fmt::format(" (reasons are given for {} only)", kExplain) : "",
+                 at, k, where, inPart ? "item of its part" : "pair's",
+                 pc.status == PairStatus::Dead ? fmt::format(" (reasons are given for {} only)", kExplain) : "",
                  pairLine(k)) +
              origin(k);
     else if (pc.status == PairStatus::Shadowed)
       out += fmt::format(
-                 "{}: warning: pair [{}] can never be chosen: wherever its condition holds, that of {} {} holds "
+                 "{}: warning: pair [{}] can never be chosen: wherever its condition holds{}, that of {} {} holds "
                  "too\n  {}\n",
-                 at, k, pc.shadowers.size() == 1 ? "earlier pair" : "one of the earlier pairs", pairList(pc.shadowers),
-                 pairLine(k)) +
+                 at, k, where, coverWhat, covers, pairLine(k)) +
              origin(k);
     else if (pc.status == PairStatus::Unknown)
       out +=
@@ -278,45 +399,6 @@ std::string formatCheck(const Program& p, const SourceManager& sm, const CheckRe
                      dead == 1 ? "" : "s", r.emptyGoals.size(), r.emptyGoals.size() == 1 ? "" : "s", r.unknowns,
                      r.queries, r.queries == 1 ? "y" : "ies", r.seconds);
   return out;
-}
-
-EquivResult checkEquivalent(const Program& a, const Program& b, const CheckOptions& o) {
-  EquivResult res;
-  z3::context ctx;
-  std::vector<z3::expr> in = makeInputVars(ctx, *a.module);
-  SmtEncoder ea(ctx, a.dag, in), eb(ctx, b.dag, in);
-  // A program's outputs: the first true pair's stored action, else the defaults.
-  auto outputs = [&](const Program& p, SmtEncoder& e) {
-    z3::expr_vector v(ctx);
-    z3::expr err = ctx.bool_val(true);
-    for (size_t k = p.pairs.size(); k-- > 0;) err = z3::ite(e.boolean(p.pairs[k].cond), ctx.bool_val(false), err);
-    v.push_back(err);
-    for (size_t f = 0; f < p.fields().size(); ++f) {
-      z3::expr x = e.stored(p, f, kNoNode);
-      for (size_t k = p.pairs.size(); k-- > 0;)
-        x = z3::ite(e.boolean(p.pairs[k].cond), e.stored(p, f, p.pairs[k].action[f]), x);
-      v.push_back(x);
-    }
-    return v;
-  };
-  z3::expr_vector oa = outputs(a, ea), ob = outputs(b, eb);
-  z3::expr differ = ctx.bool_val(false);
-  for (unsigned i = 0; i < oa.size(); ++i) differ = differ || oa[i] != ob[i];
-  z3::solver s(ctx);
-  if (o.timeoutMs) s.set("timeout", o.timeoutMs);
-  s.add(differ);
-  z3::check_result r;
-  try {
-    r = s.check();
-  } catch (const z3::exception&) {
-    r = z3::unknown;
-  }
-  if (r == z3::unsat) res.equal = Verdict::Holds;
-  if (r == z3::sat) {
-    res.equal = Verdict::Fails;
-    res.counterexample = ea.inputVector(s.get_model());
-  }
-  return res;
 }
 
 }  // namespace gapps

@@ -10,6 +10,19 @@
 //                 earlier pair's (the selector takes the first true pair); the
 //                 live pairs get a witness vector, also replayed;
 //   empty goals   goals that reduced to nothing (Program::emptyGoals).
+// A factored program (ir/program.h) is analysed on its tree, never expanded:
+//   valid(pair) = c, valid(product) = cond ∧ dom(P1) ∧ … ∧ dom(Pn),
+//   dom(block) = ∨ valid(its items)
+//   complete      iff dom(top) holds for every input (`error` = ¬dom(top));
+//   chosen        a pair at place k of a block whose context is R is chosen iff
+//                 R ∧ c ∧ ¬valid(the block's items before k); R is true for the
+//                 top block, and for part Pm of a product at place k of a block
+//                 with context R it is R ∧ ¬valid(items before k) ∧ cond ∧
+//                 dom(Pj) for every other part j: exactly where the evaluator
+//                 (eval.cpp, chooseBlock) takes that part's first true pair;
+//   dead          so a pair is dead when that is unsatisfiable; its shadowers
+//                 are earlier items of its own block (pairs or products). A
+//                 flat program is one block with R true: the rules above.
 // Every query has a time budget; one that runs out is "unknown", never a hang.
 // The solver's answers are checked where they can be: each model (counterexample
 // or witness) is run through the reference evaluator, and a disagreement is
@@ -42,8 +55,12 @@ enum class PairStatus {
 
 struct PairCheck {
   PairStatus status = PairStatus::Unknown;
-  std::vector<size_t> shadowers;  // Shadowed: earlier pairs that together cover it (empty: not explained)
-  std::vector<i128> witness;      // Live: an input vector that chooses it
+  // Shadowed: earlier items of its block that together cover it, the pairs
+  // and the products among them (both empty: not explained).
+  std::vector<size_t> shadowers;
+  std::vector<size_t> shadowerProducts;
+  std::vector<i128> witness;  // Live: an input vector whose EvalResult::chosen holds it
+  int product = -1;           // the innermost product it is in a part of; -1: the top block
 };
 
 struct CheckResult {
@@ -72,7 +89,11 @@ std::string formatInputs(const Program& p, const std::vector<i128>& in);
 
 // Formal equivalence of two programs over the same module (same inputs and
 // fields): for every input vector, the same stored field values and the same
-// `error`. Fails comes with a distinguishing input vector.
+// `error`. Fails comes with a distinguishing input vector. Each program is
+// encoded on its tree (equivalent.cpp): a block's outputs an ite over its
+// items, a product's field the first part's (in order) whose chosen pair sets
+// it, else the default; `error` ¬dom(top). So a factored program can be proved
+// equal to its flat one (--no-factor) in formulas linear in the tree.
 struct EquivResult {
   Verdict equal = Verdict::Unknown;
   std::vector<i128> counterexample;

@@ -11,6 +11,23 @@
 // disjunction c_0 ∨ … ∨ c_{k-1} is unchanged too. Queries the time budget cuts
 // short keep their pair or conjunct. Cost: one solver query per pair and one
 // per conjunct, incremental (one solver for the whole program).
+//
+// A factored program (ir/program.h) is optimised on its tree, never expanded.
+// Each block has a context X: true for the top block; for every part of a
+// product at place k of a block with context X, X ∧ ¬valid(items before k) ∧
+// cond (check.h defines valid and dom). The rules above hold within each
+// block, the c_j being the valids of the block's earlier items, all under X:
+//   drop pair k        when  X ∧ c_k ∧ ¬valid(earlier items)  is unsatisfiable
+//   drop conjunct x_i  when  X ∧ ¬valid(earlier items) ∧ (the kept x_j) → x_i
+// Under X each block keeps its first true item, so each part keeps its domain
+// and chosen pair where its product can apply, and so the product its valid
+// and chosen tuple. A part's context leaves out the other parts' domains (as
+// `check` does not): a part's domain changes outside its context, so with
+// sibling domains in each other's contexts two parts could each drop a
+// conjunct on the strength of the other, which is unsound. A product with a
+// part left empty never applies in its context and is dropped; product conds
+// stay as they are. The result's pairs are renumbered depth first, its
+// products and tree rebuilt.
 #pragma once
 
 #include <string>
@@ -22,7 +39,8 @@
 namespace gapps {
 
 struct OptimizeReport {
-  std::vector<size_t> droppedPairs;  // indices in the original program
+  std::vector<size_t> droppedPairs;     // indices in the original program (with those of dropped products)
+  std::vector<size_t> droppedProducts;  // original product indices: a part of it had no pair left
   struct Conjunct {
     size_t pair;  // index in the original program
     NodeId node;  // the conjunct (a node of both programs' DAGs)
@@ -36,7 +54,7 @@ struct OptimizeReport {
   size_t condNodesBefore = 0, condNodesAfter = 0;
 };
 
-// The number of distinct operator nodes reachable from the pairs' conditions.
+// The number of distinct operator nodes reachable from the pairs' and products' conditions.
 size_t conditionNodeCount(const Program& p);
 
 // The optimised program: a copy of `p` whose DAG has the new conditions added.

@@ -228,4 +228,35 @@ std::vector<i128> SmtEncoder::inputVector(const z3::model& m) const {
   return v;
 }
 
+TreeTerms::TreeTerms(SmtEncoder& enc, const Program& p) : enc_(enc), p_(p), top_(p.topBlock()) {
+  productValid_.resize(p.products.size());
+  partDom_.resize(p.products.size());
+  for (size_t k = 0; k < p.products.size(); ++k) partDom_[k].resize(p.products[k].parts.size());
+}
+
+z3::expr TreeTerms::valid(const Item& it) {
+  if (it.kind == Item::PairItem) return enc_.boolean(p_.pairs[it.index].cond);
+  std::optional<z3::expr>& v = productValid_[it.index];
+  if (!v) {
+    const Product& pd = p_.products[it.index];
+    z3::expr_vector all(enc_.context());
+    all.push_back(enc_.boolean(pd.cond));
+    for (size_t m = 0; m < pd.parts.size(); ++m) all.push_back(partDom(it.index, m));
+    v = z3::mk_and(all);
+  }
+  return *v;
+}
+
+z3::expr TreeTerms::dom(const Block& b) {
+  z3::expr_vector any(enc_.context());
+  for (const Item& it : b.items) any.push_back(valid(it));
+  return z3::mk_or(any);
+}
+
+z3::expr TreeTerms::partDom(size_t k, size_t m) {
+  std::optional<z3::expr>& d = partDom_[k][m];
+  if (!d) d = dom(p_.products[k].parts[m]);
+  return *d;
+}
+
 }  // namespace gapps

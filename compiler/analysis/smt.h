@@ -2,6 +2,7 @@
 //
 // This is the only header that includes Z3; `check` and `-O` (check.cpp,
 // optimize.cpp) are built on it and the rest of the compiler never sees Z3.
+// TreeTerms (below) is a factored program's tree in the same terms.
 //
 // Encoding, exact under the integer semantics of LANGUAGE.md (ExprDag::apply):
 //   bool node            -> a Z3 Bool
@@ -60,6 +61,7 @@ public:
   i128 inputValue(const z3::model& m, size_t i) const;
   std::vector<i128> inputVector(const z3::model& m) const;
 
+  z3::context& context() const { return ctx_; }
   static constexpr int kStrWidth = 32;
 
 private:
@@ -74,5 +76,32 @@ private:
 
 // Sign-extends or truncates a bit-vector of `from` bits to `to` bits.
 z3::expr resizeBv(const z3::expr& e, int from, int to);
+
+// The program's tree (ir/program.h, Block/Item/Product) as Z3 Bools, without
+// expanding a product:
+//   valid(pair)    = its condition
+//   valid(product) = its cond ∧ dom(P1) ∧ … ∧ dom(Pn)
+//   dom(block)     = valid(item 1) ∨ … ∨ valid(item m)
+// An item is true in a situation when it gives a pair there; the block's first
+// true item is its chosen one (eval.cpp, chooseBlock). Each term is built once
+// and shared, so the formulas are linear in the tree, not in the flat program.
+class TreeTerms {
+public:
+  // `p.dag` must be the DAG `enc` encodes (or a prefix of it: -O appends).
+  TreeTerms(SmtEncoder& enc, const Program& p);
+  z3::expr valid(const Item& it);
+  z3::expr dom(const Block& b);
+  // dom of part m of product k, memoised.
+  z3::expr partDom(size_t k, size_t m);
+  // The top block: Program::topBlock(), kept (a flat program's is made here).
+  const Block& top() const { return top_; }
+
+private:
+  SmtEncoder& enc_;
+  const Program& p_;
+  Block top_;
+  std::vector<std::optional<z3::expr>> productValid_;
+  std::vector<std::vector<std::optional<z3::expr>>> partDom_;
+};
 
 }  // namespace gapps

@@ -17,6 +17,7 @@
 #include "pipeline/compile.h"
 #include "eda/equiv.h"
 #include "ir/eval.h"
+#include "ir/flatten.h"
 #include "gen.h"
 #include "analysis/optimize.h"
 #include "support/output.h"
@@ -205,10 +206,20 @@ void expectDeadPairsRemovable(const Program& p, const CheckResult& r, size_t lim
     PairStatus st = r.pairs[k].status;
     if (st != PairStatus::Unsat && st != PairStatus::Shadowed && st != PairStatus::Dead) continue;
     --limit;
+    // A flat program without the pair; in a factored one, whose items index
+    // the pairs, the pair made false (never chosen: the same as absent).
     Program without = p;
-    without.pairs.erase(without.pairs.begin() + static_cast<long>(k));
+    if (p.factored())
+      without.pairs[k].cond = without.dag.constBool(false);
+    else
+      without.pairs.erase(without.pairs.begin() + static_cast<long>(k));
     EXPECT_EQ(checkEquivalent(p, without, {}).equal, Verdict::Holds) << "pair " << k;
   }
+}
+
+// The evaluator chose pair k (for a factored program, as one of its parts' pairs).
+bool chooses(const EvalResult& er, size_t k) {
+  return std::find(er.chosen.begin(), er.chosen.end(), static_cast<uint32_t>(k)) != er.chosen.end();
 }
 
 // ---------------------------------------------------------------------------
@@ -297,7 +308,7 @@ TEST(Check, VerdictsAgreeWithTheEvaluatorOnEveryProgram) {
     Evaluator ev(p);
     for (size_t k = 0; k < r.pairs.size(); ++k)
       if (r.pairs[k].status == PairStatus::Live) {
-        EXPECT_EQ(ev.run(r.pairs[k].witness).pair, static_cast<int>(k));
+        EXPECT_TRUE(chooses(ev.run(r.pairs[k].witness), k)) << k;
       }
     if (r.complete == Verdict::Fails) {
       EXPECT_TRUE(ev.run(r.counterexample).error);
@@ -307,9 +318,7 @@ TEST(Check, VerdictsAgreeWithTheEvaluatorOnEveryProgram) {
       if (r.complete == Verdict::Holds) {
         ASSERT_FALSE(er.error);
       }
-      if (er.pair >= 0) {
-        ASSERT_EQ(r.pairs[static_cast<size_t>(er.pair)].status, PairStatus::Live);
-      }
+      for (uint32_t k : er.chosen) ASSERT_EQ(r.pairs[k].status, PairStatus::Live) << k;
     }
   }
 }
@@ -378,9 +387,8 @@ TEST(Optimize, EquivalentOnEveryProgram) {
       EvalResult ra = ea.run(in), rb = eb.run(in);
       ASSERT_EQ(ra.error, rb.error);
       ASSERT_EQ(ra.fields, rb.fields);
-      if (ra.pair >= 0) {
-        ASSERT_EQ(rep.newIndex[static_cast<size_t>(ra.pair)], rb.pair);
-      }
+      ASSERT_EQ(ra.chosen.size(), rb.chosen.size());
+      for (size_t j = 0; j < ra.chosen.size(); ++j) ASSERT_EQ(rep.newIndex[ra.chosen[j]], static_cast<int>(rb.chosen[j]));
     }
     std::cout << "[ -O       ] " << f << ": " << rep.droppedPairs.size() << " of " << p.pairs.size() << " pairs and "
               << rep.droppedConjuncts.size() << " conjuncts dropped, condition operators " << rep.condNodesBefore
@@ -465,7 +473,7 @@ TEST(Optimize, CircuitsProvedEquivalentByYosys) {
 // evaluator on random vectors, and -O is equivalent, formally and on vectors.
 TEST(CheckAndOptimize, RandomProgramsAgreeWithTheEvaluator) {
   std::mt19937_64 rng(2024);
-  int compiled = 0, dead = 0, incomplete = 0, dropped = 0;
+  int compiled = 0, dead = 0, incomplete = 0, dropped = 0, factored = 0;
   for (uint64_t seed = 1; seed <= 100; ++seed) {
     gen::Options go;
     go.seed = seed;
@@ -481,6 +489,15 @@ TEST(CheckAndOptimize, RandomProgramsAgreeWithTheEvaluator) {
     ASSERT_EQ(r.unknowns, 0);
     dead += static_cast<int>(r.deadCount());
     expectDeadPairsRemovable(p, r, 3);
+    // A factored program is the same function as its flat list, with the same
+    // completeness verdict (check works on the tree, never on the list).
+    Program flat;
+    std::string why;
+    if (p.factored() && flattenProgram(p, 2000, &flat, &why)) {
+      ++factored;
+      ASSERT_EQ(checkEquivalent(p, flat, {}).equal, Verdict::Holds);
+      ASSERT_EQ(checkProgram(flat, {}).complete, r.complete);
+    }
     incomplete += r.complete == Verdict::Fails;
     Evaluator ev(p);
     if (r.complete == Verdict::Fails) {
@@ -497,9 +514,7 @@ TEST(CheckAndOptimize, RandomProgramsAgreeWithTheEvaluator) {
       if (r.complete == Verdict::Holds) {
         ASSERT_FALSE(ra.error);
       }
-      if (ra.pair >= 0) {
-        ASSERT_EQ(r.pairs[static_cast<size_t>(ra.pair)].status, PairStatus::Live);
-      }
+      for (uint32_t k : ra.chosen) ASSERT_EQ(r.pairs[k].status, PairStatus::Live) << k;
       ASSERT_EQ(ra.error, rb.error);
       ASSERT_EQ(ra.fields, rb.fields);
     }
@@ -510,8 +525,8 @@ TEST(CheckAndOptimize, RandomProgramsAgreeWithTheEvaluator) {
   EXPECT_GT(incomplete, 0);
   EXPECT_GT(dead, 0);
   EXPECT_GT(dropped, 0);
-  std::cout << "[ random   ] " << compiled << " programs: " << incomplete << " incomplete, " << dead << " dead pairs, "
-            << dropped << " pairs and conjuncts dropped by -O\n";
+  std::cout << "[ random   ] " << compiled << " programs (" << factored << " factored): " << incomplete
+            << " incomplete, " << dead << " dead pairs, " << dropped << " pairs and conjuncts dropped by -O\n";
 }
 
 }  // namespace
