@@ -292,7 +292,8 @@ w blow_or.gapps "$D
 (defgoalr (ach w1) (or $(for i in $(seq 1100); do printf '(if (< x %d) (do a %d)) ' $((i % 100)) "$i"; done)))
 (defgoalr (ach w2) (or $(for i in $(seq 1100); do printf '(if (> x %d) (do s \"v%d\")) ' $((i % 100)) "$i"; done)))
 (top-goal (and (ach w1) (ach w2)))"
-bounded "a 1100 x 1100 cross product" 20 600 blow_or.gapps:5:11 "grows past 1000000 pairs" blow_or.gapps
+# the flat program (--no-factor); factored, its sides set different fields and it is 2,200 pairs
+bounded "a 1100 x 1100 cross product" 20 600 blow_or.gapps:5:11 "grows past 1000000 pairs" blow_or.gapps --no-factor
 
 # ---- garbage, devices, directories, missing files ---------------------------
 head -c 1000000 "$gapps" > garbage.gapps  # (a sanitizer build is past the 64 MiB input limit)

@@ -13,13 +13,19 @@ expect() {  # description, expected, actual
 }
 src=rules/diff_drive.gapps
 out=$("$gapps" eval $src range-front=500 range-left=500 range-right=500 target-bearing=90 target-dist=300 heading=80 | tr '\n' ' ')
-expect "eval one vector" 'left-wheel=320 right-wheel=280 speech="" pair=12 error=false ' "$out"
+# diff_drive is factored (one product of 4 x 3 pairs after 5 pairs): pair= is the
+# index in `gapps reduce --flat`'s list, 5 + 3*3 + 2, and chosen= the tree's pairs.
+expect "eval one vector" 'left-wheel=320 right-wheel=280 speech="" pair=16 chosen=8 11 error=false ' "$out"
+out=$("$gapps" eval --no-factor $src range-front=500 range-left=500 range-right=500 target-bearing=90 target-dist=300 heading=80 | tr '\n' ' ')
+expect "eval one vector, flat" 'left-wheel=320 right-wheel=280 speech="" pair=12 error=false ' "$out"
+out=$("$gapps" reduce --flat $src | grep '^\[16\]' | sed 's/ ->.*//')
+expect "reduce --flat: the combination eval names" "[16] (and (< 20 target-dist) t57 (not battery-low))" "$out"
 out=$("$gapps" eval $src bumper-left=true | tr '\n' ' ')
-expect "eval bool input, others 0" 'left-wheel=-50 right-wheel=-150 speech="ouch" pair=1 error=false ' "$out"
+expect "eval bool input, others 0" 'left-wheel=-50 right-wheel=-150 speech="ouch" pair=1 chosen=1 error=false ' "$out"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 printf 'bumper-left,target-dist,range-front,range-left,range-right,target-bearing\ntrue,0,0,0,0,0\nfalse,300,500,500,500,90\n' > "$tmp/in.csv"
 out=$("$gapps" eval $src --csv "$tmp/in.csv")
-expect "eval --csv" $'left-wheel,right-wheel,speech,pair,error\n-50,-150,"ouch",1,false\n180,-180,"",8,false' "$out"
+expect "eval --csv" $'left-wheel,right-wheel,speech,pair,error\n-50,-150,"ouch",1,false\n180,-180,"",10,false' "$out"
 # A program with a gap: error=true and pair=-
 printf '(declare-inputs (p bool)) (declare-action-vector (a int :default 7)) (top-goal (if p (do a 1)))\n' > "$tmp/gap.gapps"
 out=$("$gapps" eval "$tmp/gap.gapps" | tr '\n' ' ')
@@ -41,6 +47,7 @@ for c in reduce eval; do
 done
 expect "--version" "gapps 0.1.0" "$("$gapps" --version)"
 # reduce ends with the pair count
-expect "reduce last line" "13 pairs" "$("$gapps" reduce $src | tail -1)"
+expect "reduce last line" "12 pairs in 1 product (17 flat pairs)" "$("$gapps" reduce $src | tail -1)"
+expect "reduce --no-factor last line" "13 pairs" "$("$gapps" reduce --no-factor $src | tail -1)"
 echo "eval_cli: $fail failed"
 [ $fail -eq 0 ]
