@@ -146,14 +146,19 @@ private:
   z3::expr guard(const Item& it) { return it.kind == Item::PairItem ? *g_[it.index] : *gProduct_[it.index]; }
 
   void block(const Block& b, const Scope& s) {
-    z3::expr before = ctx_.bool_val(true);  // ¬valid of the items so far, for a part's context
+    // ¬valid of the items so far, for a part's context: a chain of ands,
+    // each link shared by the next, and only in a block that has a product
+    // (a flat program's solvers see exactly the terms they always did).
+    const bool parts = std::any_of(b.items.begin(), b.items.end(),
+                                   [](const Item& it) { return it.kind == Item::ProductItem; });
+    z3::expr before = ctx_.bool_val(true);
     for (size_t pos = 0; pos < b.items.size(); ++pos) {
       const Item& it = b.items[pos];
       if (it.kind == Item::PairItem)
         pair(b, pos, s);
       else
         product(it.index, s, before);
-      before = before && !tree_.valid(it);
+      if (parts) before = before && !tree_.valid(it);
     }
   }
 

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iostream>
 #include <random>
 
 #include "analysis/check.h"
@@ -25,7 +26,7 @@ namespace {
 const char* kHead = R"(
 (module fac)
 (declare-inputs (x bool) (y bool) (z bool) (n (uint 4)))
-(declare-action-vector (a (uint 3)) (b (uint 3)))
+(declare-action-vector (a (uint 3)) (b (uint 3)) (c (uint 3)))
 )";
 
 // Complete: every part has an unconditional last pair.
@@ -62,6 +63,14 @@ const char* kPrio = R"(
   (prio (if (and x y z) (do a 7))
         (and (prio (if x (do a 1)) (if (< n 5) (do a 2)) (do a 3))
              (or (if y (do b 1)) (if (and (not y) z) (do b 2)) (do b 3)))))
+)";
+
+// A product in a part of a product, under an `if`, beside a pair.
+const char* kNested = R"(
+(top-goal (and (if x (do a 1) (if y (do a 2) (do a 3)))
+               (or (if z (and (if x (do b 1) (do b 2))
+                              (if y (do c 1) (if (< n 4) (do c 2) (do c 3)))))
+                   (if (< n 9) (and (do b 4) (do c 4))))))
 )";
 
 std::unique_ptr<Compilation> build(const char* body, bool factor = true) {
@@ -116,11 +125,29 @@ void expectVerdictsHold(const Program& p, const CheckResult& r, std::mt19937_64&
 }
 
 TEST(CheckTree, TheProgramsAreFactored) {
-  for (const char* body : {kComplete, kIncomplete, kDead, kPrio}) {
+  for (const char* body : {kComplete, kIncomplete, kDead, kPrio, kNested}) {
     auto c = build(body);
     EXPECT_TRUE(c->program->factored()) << body;
     EXPECT_FALSE(build(body, false)->program->factored());
   }
+}
+
+TEST(CheckTree, NestedProductIsCheckedOnTheTree) {
+  auto c = build(kNested);
+  const Program& p = *c->program;
+  ASSERT_EQ(p.products.size(), 2u);
+  ASSERT_EQ(p.top.items.size(), 1u);
+  EXPECT_EQ(p.products[0].parts[1].items[0].kind, Item::ProductItem);
+  CheckResult r = checkProgram(p, {});
+  // Where z is false and n >= 9 the second part of the outer product has no pair.
+  ASSERT_EQ(r.complete, Verdict::Fails);
+  EXPECT_EQ(r.counterexample[2], 0);
+  EXPECT_GE(r.counterexample[3], 9);
+  EXPECT_EQ(r.deadCount(), 0u);
+  std::mt19937_64 rng(5);
+  expectVerdictsHold(p, r, rng);
+  // The inner product's pairs are in product [*1].
+  for (const Item& it : p.products[1].parts[0].items) EXPECT_EQ(r.pairs[it.index].product, 1);
 }
 
 TEST(CheckTree, FactoredCompleteProgram) {
@@ -205,7 +232,7 @@ TEST(CheckTree, DeadPairsInAPartAndShadowedByAProduct) {
 // (one action changed, one condition conjunct dropped) is caught, with a
 // vector on which the evaluators differ.
 TEST(CheckTree, FactoredEqualsFlatAndMutationsAreCaught) {
-  for (const char* body : {kComplete, kIncomplete, kDead, kPrio}) {
+  for (const char* body : {kComplete, kIncomplete, kDead, kPrio, kNested}) {
     SCOPED_TRACE(body);
     auto c = build(body), f = build(body, false);
     const Program& p = *c->program;
@@ -248,7 +275,7 @@ TEST(CheckTree, FactoredEqualsFlatAndMutationsAreCaught) {
 // proved equivalent to it and to the flat program, and has no dead pair left.
 TEST(OptimizeTree, FactoredProgramsKeepTheirOutputs) {
   std::mt19937_64 rng(4);
-  for (const char* body : {kComplete, kIncomplete, kDead, kPrio}) {
+  for (const char* body : {kComplete, kIncomplete, kDead, kPrio, kNested}) {
     SCOPED_TRACE(body);
     auto c = build(body), f = build(body, false);
     const Program& p = *c->program;
@@ -259,9 +286,11 @@ TEST(OptimizeTree, FactoredProgramsKeepTheirOutputs) {
     EXPECT_LE(rep.condNodesAfter, rep.condNodesBefore);
     EXPECT_EQ(checkEquivalent(p, q, {}).equal, Verdict::Holds);
     EXPECT_EQ(checkEquivalent(*f->program, q, {}).equal, Verdict::Holds);
-    CheckResult rq = checkProgram(q, {});
-    EXPECT_EQ(rq.deadCount(), 0u);
-    EXPECT_EQ(rq.complete, checkProgram(p, {}).complete);
+    // What -O keeps is live iff it was (its context leaves out the other
+    // parts' domains, check's does not: a kept pair may still be dead).
+    CheckResult r = checkProgram(p, {}), rq = checkProgram(q, {});
+    EXPECT_EQ(rq.deadCount() + rep.droppedPairs.size(), r.deadCount());
+    EXPECT_EQ(rq.complete, r.complete);
     Evaluator ea(p), eb(q);
     for (int i = 0; i < 3000; ++i) {
       std::vector<i128> in = randomInputs(p, rng);
@@ -328,6 +357,139 @@ TEST(OptimizeTree, AProductWithAnEmptyPartIsDropped) {
   EXPECT_TRUE(q.top.items.empty());
   EXPECT_EQ(checkEquivalent(p, q, {}).equal, Verdict::Holds);
   EXPECT_NE(formatOptimizeReport(p, rep).find("-O: product [*0] dropped"), std::string::npos);
+}
+
+// ---------------------------------------------------------------------------
+// Random factored programs: goals over disjoint sets of the fields a, b, c,
+// joined by `and` (so independent), inside if/or/prio, nested to depth 3.
+
+// Each sub-goal is made before the text that holds it, so the program of a
+// seed does not depend on the compiler's order of argument evaluation.
+struct RandomGoals {
+  std::mt19937_64& rng;
+  std::string cond() {
+    switch (rng() % 7) {
+      case 0: return "x";
+      case 1: return "(not y)";
+      case 2: return "z";
+      case 3: return fmt::format("(< n {})", rng() % 16);
+      case 4: return fmt::format("(> m {})", rng() % 16);
+      case 5: return "(= n m)";
+      default: {
+        const std::string l = cond(), r = cond();
+        return "(and " + l + " " + r + ")";
+      }
+    }
+  }
+  std::string goals(const std::string& fields, int depth, int n) {
+    std::string s;
+    for (int i = 0; i < n; ++i) s += " " + goal(fields, depth);
+    return s;
+  }
+  // A goal setting only `fields`; at depth 0 a `do` of each.
+  std::string goal(const std::string& fields, int depth) {
+    // Half the goals over two fields or more are an independent `and`.
+    const uint64_t pick = depth <= 0 ? 0 : fields.size() >= 2 && rng() % 2 ? 5 : 1 + rng() % 4;
+    if (pick == 5) {  // the fields split
+      const size_t cut = 1 + rng() % (fields.size() - 1);
+      const std::string l = goal(fields.substr(0, cut), depth - 1), r = goal(fields.substr(cut), depth - 1);
+      return "(and " + l + " " + r + ")";
+    }
+    switch (pick) {
+      case 1: {
+        const std::string c = cond();
+        return "(if " + c + goals(fields, depth - 1, 2) + ")";
+      }
+      case 2: {
+        const std::string c = cond();
+        return "(if " + c + goals(fields, depth - 1, 1) + ")";
+      }
+      case 3: return "(or" + goals(fields, depth - 1, 3) + ")";
+      case 4: return "(prio" + goals(fields, depth - 1, 2) + ")";
+      default: {
+        std::string g;
+        for (char f : fields) g += fmt::format(" (do {} {})", f, 1 + rng() % 7);
+        return fields.size() == 1 ? g.substr(1) : "(and" + g + ")";
+      }
+    }
+  }
+};
+
+// Every verdict of check on the tree against the evaluator and against the
+// flat program; -O keeps every output and chosen pair, and removes exactly
+// dead pairs (a pair is live in the result iff it was).
+TEST(CheckTree, RandomFactoredProgramsAgreeWithTheFlatProgram) {
+  std::mt19937_64 rng(14);
+  RandomGoals gen{rng};
+  int factored = 0, products = 0, nested = 0, dead = 0, incomplete = 0, dropped = 0;
+  for (int t = 0; t < 80; ++t) {
+    const std::string text = fmt::format(
+        "(module rnd)\n(declare-inputs (x bool) (y bool) (z bool) (n (uint 4)) (m (uint 4)))\n"
+        "(declare-action-vector (a (uint 3)) (b (uint 3)) (c (uint 3)))\n(top-goal {})\n",
+        gen.goal(t % 2 ? "abc" : "abbc", 4));
+    SCOPED_TRACE(text);
+    CompileOptions fo;
+    fo.reduce.factor = false;
+    auto c = gapps::testing::compile(text), f = gapps::testing::compile(text, fo);
+    ASSERT_TRUE(c->ok() && f->ok()) << c->diags.render();
+    const Program& p = *c->program;
+    if (!p.factored()) continue;
+    ++factored;
+    products += static_cast<int>(p.products.size());
+    for (const Product& pd : p.products)
+      for (const Block& part : pd.parts)
+        for (const Item& it : part.items) nested += it.kind == Item::ProductItem;
+    CheckResult r = checkProgram(p, {});
+    expectVerdictsHold(p, r, rng);
+    dead += static_cast<int>(r.deadCount());
+    incomplete += r.complete == Verdict::Fails;
+    if (r.complete == Verdict::Fails) {
+      ASSERT_TRUE(Evaluator(p).run(r.counterexample).error);
+    }
+    ASSERT_EQ(checkProgram(*f->program, {}).complete, r.complete);
+    ASSERT_EQ(checkEquivalent(p, *f->program, {}).equal, Verdict::Holds);
+    for (size_t k = 0, n = 0; k < r.pairs.size() && n < 3; ++k)
+      if (r.pairs[k].status != PairStatus::Live) {
+        ++n;
+        Program without = p;
+        without.pairs[k].cond = without.dag.constBool(false);
+        ASSERT_EQ(checkEquivalent(p, without, {}).equal, Verdict::Holds) << "pair " << k;
+      }
+    OptimizeReport rep;
+    Program q = optimizeProgram(p, {}, &rep);
+    ASSERT_EQ(rep.unknowns, 0);
+    dropped += static_cast<int>(rep.droppedPairs.size() + rep.droppedConjuncts.size());
+    ASSERT_EQ(checkEquivalent(p, q, {}).equal, Verdict::Holds);
+    ASSERT_EQ(checkEquivalent(*f->program, q, {}).equal, Verdict::Holds);
+    // -O drops pairs dead in a context without the sibling parts' domains,
+    // check finds those dead with them: what -O keeps may still be dead.
+    CheckResult rq = checkProgram(q, {});
+    ASSERT_EQ(rq.deadCount() + rep.droppedPairs.size(), r.deadCount());
+    for (size_t k = 0; k < p.pairs.size(); ++k)
+      if (rep.newIndex[k] >= 0) {
+        ASSERT_EQ(rq.pairs[static_cast<size_t>(rep.newIndex[k])].status == PairStatus::Live,
+                  r.pairs[k].status == PairStatus::Live)
+            << k;
+      }
+    Evaluator ea(p), eb(q);
+    for (int i = 0; i < 500; ++i) {
+      std::vector<i128> in = randomInputs(p, rng);
+      EvalResult ra = ea.run(in), rb = eb.run(in);
+      ASSERT_EQ(ra.error, rb.error);
+      ASSERT_EQ(ra.fields, rb.fields);
+      ASSERT_EQ(ra.chosen.size(), rb.chosen.size());
+      for (size_t j = 0; j < ra.chosen.size(); ++j) ASSERT_EQ(rep.newIndex[ra.chosen[j]], static_cast<int>(rb.chosen[j]));
+    }
+  }
+  // Not vacuous: factored programs, nested products, gaps, dead pairs.
+  EXPECT_GT(factored, 20);
+  EXPECT_GT(nested, 0);
+  EXPECT_GT(incomplete, 0);
+  EXPECT_GT(dead, 0);
+  EXPECT_GT(dropped, 0);
+  std::cout << "[ tree     ] " << factored << " factored programs, " << products << " products (" << nested
+            << " in a part): " << incomplete << " incomplete, " << dead << " dead pairs, " << dropped
+            << " pairs and conjuncts dropped by -O\n";
 }
 
 }  // namespace
