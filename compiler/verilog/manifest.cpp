@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "verilog/module_writer.h"
 #include "verilog/text.h"
 #include "verilog/verilog.h"
 #include "verilog/verilog_names.h"
@@ -94,6 +95,7 @@ ojson ManifestWriter::manifest() const {
                                          {"strings", p_.stringTables[f]}});
   m["string_tables"] = tables;
   ojson pairs = ojson::array();
+  const std::vector<std::vector<char>> carried = carriedFields(p_);
   for (size_t k = 0; k < p_.pairs.size(); ++k) {
     const Pair& pr = p_.pairs[k];
     ojson j;
@@ -103,7 +105,8 @@ ojson ManifestWriter::manifest() const {
     j["rule_location"] = pr.origin.ruleLoc.valid() ? ojson(sm_.format(pr.origin.ruleLoc)) : ojson(nullptr);
     j["cond_wire"] = condWire(k);
     ojson acts = ojson::array();
-    for (size_t f = 0; f < fields().size(); ++f) acts.push_back(actionWire(k, f));
+    // null: no wire (a ⊥ field that the pair's part of a product does not carry)
+    for (size_t f = 0; f < fields().size(); ++f) acts.push_back(carried[k][f] ? ojson(actionWire(k, f)) : ojson(nullptr));
     j["action_wires"] = acts;
     pairs.push_back(j);
   }

@@ -80,6 +80,7 @@ std::string ModuleWriter::coreModule(EmitResult* r) {
     body += fmt::format("    // pair {}: {} {}\n", k, commentSafe(pr.origin.goal), commentSafe(where));
     body += fmt::format("    wire {} = {};\n", condWire(k), low_.ref(pr.cond));
     for (size_t f = 0; f < nf; ++f) {
+      if (!carried_[k][f]) continue;  // ⊥, and its part's selector has no such field
       const FieldDecl& fd = fields()[f];
       NodeId a = pr.action[f];
       int w = fieldPortWidth(p_, f);
@@ -203,6 +204,40 @@ std::string ModuleWriter::selector() const {
   return SelectorWriter(std::move(s)).text();
 }
 
+namespace {
+
+void setBelow(const Program& p, const Item& it, std::vector<char>& m) {
+  if (it.kind == Item::PairItem) {
+    for (size_t f = 0; f < m.size(); ++f) m[f] = m[f] || p.pairs[it.index].action[f] != kNoNode;
+    return;
+  }
+  for (const Block& b : p.products[it.index].parts)
+    for (const Item& k : b.items) setBelow(p, k, m);
+}
+
+void carry(const Program& p, const Block& b, const std::vector<char>& out, std::vector<std::vector<char>>& per) {
+  for (const Item& it : b.items) {
+    if (it.kind == Item::PairItem) {
+      per[it.index] = out;
+      continue;
+    }
+    for (const Block& part : p.products[it.index].parts) {
+      std::vector<char> m(out.size(), 0);
+      for (const Item& k : part.items) setBelow(p, k, m);
+      carry(p, part, m, per);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::vector<char>> carriedFields(const Program& p) {
+  const std::vector<char> all(p.fields().size(), 1);
+  std::vector<std::vector<char>> per(p.pairs.size(), all);
+  if (p.factored()) carry(p, p.top, all, per);
+  return per;
+}
+
 std::vector<char> ModuleWriter::maySet(const Item& it) const {
   std::vector<char> m(fields().size(), 0);
   if (it.kind == Item::PairItem) {
@@ -227,23 +262,44 @@ std::vector<char> ModuleWriter::maySet(const Block& b) const {
 
 std::string ModuleWriter::treeSelectors() {
   std::string s = fmt::format(
-      "    // ---- the tree of the program (LANGUAGE.md, \"Independent conjunctions\"): {} products.\n"
-      "    // A product's parts have selectors of their own, side by side; the product applies when its\n"
-      "    // condition and every part do ({}x<q>_valid), and its action is the parts' chosen actions\n"
-      "    // merged per field: the first part whose chosen pair sets the field ({}x<q>_<m>_set_<field>).\n"
-      "    // Cost: the parts' selectors summed, one AND per product, a mux per part and shared field.\n",
-      p_.products.size(), names_.sel, names_.sel);
-  return s + blockSelector(p_.top, names_.sel, {});
+      "    // ---- the tree of the program (LANGUAGE.md, \"Independent conjunctions\"): {} product{}.\n"
+      "    // A product's parts have selectors of their own, side by side, each over the fields it\n"
+      "    // sets; the product applies when its condition and every part do ({}x<q>_valid, a\n"
+      "    // balanced AND), and its action is the parts' chosen actions merged per field: the\n"
+      "    // first part whose chosen pair sets the field (the set bits after a part's fields).\n"
+      "    // Cost: the parts' selectors summed, one AND tree per product, a mux per extra setter.\n",
+      p_.products.size(), p_.products.size() == 1 ? "" : "s", names_.sel);
+  std::vector<size_t> all;
+  for (size_t f = 0; f < fields().size(); ++f) all.push_back(f);
+  return s + blockSelector(p_.top, names_.sel, all, {});
 }
 
-std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefix, const std::vector<size_t>& need) {
+namespace {
+
+// a & b & .. as a balanced tree: synthesis keeps the shape it is given, and a
+// chain of n operands is n - 1 levels where the tree is ceil(log2 n).
+std::string balancedAnd(const std::vector<std::string>& xs, size_t lo, size_t hi) {
+  if (hi - lo == 1) return xs[lo];
+  const size_t mid = lo + (hi - lo) / 2;
+  std::string l = balancedAnd(xs, lo, mid), r = balancedAnd(xs, mid, hi);
+  if (mid - lo > 1) l = "(" + l + ")";
+  if (hi - mid > 1) r = "(" + r + ")";
+  return l + " & " + r;
+}
+
+}  // namespace
+
+std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefix, const std::vector<size_t>& out,
+                                        const std::vector<size_t>& need) {
   const size_t nf = fields().size();
-  const int w = dataWidth();
   std::string s;
   SelectorSpec spec;
   spec.kind = opts_.selector;
-  spec.width = w + static_cast<int>(need.size());
+  int width = static_cast<int>(need.size());
+  for (size_t f : out) width += fieldPortWidth(p_, f);
+  spec.width = width;
   spec.prefix = prefix;
+  spec.dontCareDefault = &b != &p_.top;  // a part: its output is read only where it applies
   auto concat = [](const std::vector<std::string>& parts) {
     if (parts.size() == 1) return parts[0];
     std::string c = "{";
@@ -251,67 +307,80 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
     return c + "}";
   };
   std::vector<std::string> dflt;
-  for (size_t f = 0; f < nf; ++f) dflt.push_back(defaultLit(f));
+  for (size_t f : out) dflt.push_back(defaultLit(f));
   for (size_t i = 0; i < need.size(); ++i) dflt.push_back("1'b0");
   spec.dflt = concat(dflt);
   for (const Item& it : b.items) {
     if (it.kind == Item::PairItem) {
       std::vector<std::string> d;
-      for (size_t f = 0; f < nf; ++f) d.push_back(actionWire(it.index, f));
+      for (size_t f : out) d.push_back(actionWire(it.index, f));
       for (size_t f : need) d.push_back(p_.pairs[it.index].action[f] != kNoNode ? "1'b1" : "1'b0");
       spec.conds.push_back(condWire(it.index));
       spec.data.push_back(concat(d));
       continue;
     }
-    // A product: each part's selector, then the merge. A part outputs a set
-    // bit for a field another part may set too (the merge needs it) or that
-    // the block above asks for (its own merge).
+    // A product: each part's selector over the fields it may set, then the
+    // merge. A part gives a set bit for a field where a later part may set it
+    // too (the merge asks whether this one did) or the block above asks.
     const Product& pd = p_.products[it.index];
     const std::string q = fmt::format("{}x{}_", names_.sel, it.index);
+    const size_t np = pd.parts.size();
     std::vector<std::vector<char>> sets;
     for (const Block& part : pd.parts) sets.push_back(maySet(part));
-    std::vector<std::vector<size_t>> partNeed(pd.parts.size());
-    for (size_t m = 0; m < pd.parts.size(); ++m)
+    std::vector<std::vector<size_t>> partOut(np), partNeed(np);
+    for (size_t m = 0; m < np; ++m)
       for (size_t f = 0; f < nf; ++f) {
         if (!sets[m][f]) continue;
-        bool shared = std::find(need.begin(), need.end(), f) != need.end();
-        for (size_t o = 0; o < pd.parts.size() && !shared; ++o) shared = o != m && sets[o][f];
-        if (shared) partNeed[m].push_back(f);
+        partOut[m].push_back(f);
+        bool later = false;
+        for (size_t o = m + 1; o < np && !later; ++o) later = sets[o][f];
+        if (later || std::find(need.begin(), need.end(), f) != need.end()) partNeed[m].push_back(f);
       }
     std::string where = "at " + sm_.format(pd.origin.formLoc);
     if (pd.origin.ruleLoc.valid()) where += ", rule at " + sm_.format(pd.origin.ruleLoc);
-    s += fmt::format("\n    // product {}: {} parts of {} {}\n", it.index, pd.parts.size(),
-                     commentSafe(pd.origin.goal), commentSafe(where));
-    for (size_t m = 0; m < pd.parts.size(); ++m) {
-      s += fmt::format("    // product {}, part {}\n", it.index, m + 1);
-      s += blockSelector(pd.parts[m], fmt::format("{}{}_", q, m + 1), partNeed[m]);
+    s += fmt::format("\n    // product {}: {} parts of {} {}\n", it.index, np, commentSafe(pd.origin.goal),
+                     commentSafe(where));
+    for (size_t m = 0; m < np; ++m) {
+      s += fmt::format("    // product {}, part {}: fields", it.index, m + 1);
+      for (size_t f : partOut[m]) s += " " + names_.fields[f];
+      s += "\n";
+      s += blockSelector(pd.parts[m], fmt::format("{}{}_", q, m + 1), partOut[m], partNeed[m]);
     }
-    // The slices of a part's selected data: the fields, then its set bits.
+    // The slices of a part's selected data: its fields in order, then its set bits.
+    auto partWidth = [&](size_t m) {
+      int w = static_cast<int>(partNeed[m].size());
+      for (size_t f : partOut[m]) w += fieldPortWidth(p_, f);
+      return w;
+    };
+    auto slice = [&](size_t m, int hi, int w) {
+      const std::string o = fmt::format("{}{}_out", q, m + 1);
+      if (partWidth(m) == 1) return o;
+      return w == 1 ? fmt::format("{}[{}]", o, hi) : fmt::format("{}[{}:{}]", o, hi, hi - w + 1);
+    };
     auto fieldSlice = [&](size_t m, size_t f) {
-      const int pw = w + static_cast<int>(partNeed[m].size());
-      int hi = pw - 1;
-      for (size_t g = 0; g < f; ++g) hi -= fieldPortWidth(p_, g);
-      const int fw = fieldPortWidth(p_, f);
-      if (pw == 1) return fmt::format("{}{}_out", q, m + 1);
-      return fw == 1 ? fmt::format("{}{}_out[{}]", q, m + 1, hi)
-                     : fmt::format("{}{}_out[{}:{}]", q, m + 1, hi, hi - fw + 1);
+      int hi = partWidth(m) - 1;
+      for (size_t g : partOut[m]) {
+        if (g == f) break;
+        hi -= fieldPortWidth(p_, g);
+      }
+      return slice(m, hi, fieldPortWidth(p_, f));
     };
     auto setBit = [&](size_t m, size_t f) {
       const auto& pn = partNeed[m];
       const size_t j = static_cast<size_t>(std::find(pn.begin(), pn.end(), f) - pn.begin());
-      return fmt::format("{}{}_out[{}]", q, m + 1, pn.size() - 1 - j);
+      return slice(m, static_cast<int>(pn.size() - 1 - j), 1);
     };
-    std::string valid = low_.ref(pd.cond) == "1'b1" ? std::string() : low_.ref(pd.cond);
-    for (size_t m = 0; m < pd.parts.size(); ++m)
-      valid += (valid.empty() ? "" : " & ") + fmt::format("{}{}_any", q, m + 1);
-    s += fmt::format("    wire {}valid = {};\n", q, valid);
+    std::vector<std::string> valids;
+    if (low_.ref(pd.cond) != "1'b1") valids.push_back(low_.ref(pd.cond));
+    for (size_t m = 0; m < np; ++m) valids.push_back(fmt::format("{}{}_any", q, m + 1));
+    s += fmt::format("    wire {}valid = {};\n", q, balancedAnd(valids, 0, valids.size()));
     std::vector<std::string> d;
-    for (size_t f = 0; f < nf; ++f) {
+    for (size_t f : out) {
       const FieldDecl& fd = fields()[f];
       const std::string ty =
           decl(fieldPortWidth(p_, f), fd.type.kind == VType::Int && fd.type.isSigned, fd.type.kind == VType::Bool);
       std::vector<size_t> setters;
-      for (size_t m = 0; m < pd.parts.size(); ++m)
+      for (size_t m = 0; m < np; ++m)
         if (sets[m][f]) setters.push_back(m);
       const std::string name = q + names_.fields[f];
       if (setters.empty()) {
@@ -320,9 +389,9 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
         s += fmt::format("    wire {}{} = {};  // set by part {} only\n", ty, name, fieldSlice(setters[0], f),
                          setters[0] + 1);
       } else {
-        // The first part (in order) whose chosen pair sets it: a later part's
-        // value where no earlier one is set (a part that sets nothing gives
-        // the default, as it should where none is set).
+        // The first part (in order) whose chosen pair sets it; the last
+        // setter's value otherwise (its default where it does not set it
+        // either, as it should be where none does).
         std::string v = fieldSlice(setters.back(), f);
         for (size_t i = setters.size() - 1; i-- > 0;)
           v = fmt::format("{} ? {} : {}", setBit(setters[i], f), fieldSlice(setters[i], f),
@@ -333,7 +402,7 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
     }
     for (size_t f : need) {
       std::string any;
-      for (size_t m = 0; m < pd.parts.size(); ++m)
+      for (size_t m = 0; m < np; ++m)
         if (sets[m][f]) any += (any.empty() ? "" : " | ") + setBit(m, f);
       const std::string name = fmt::format("{}set_{}", q, names_.fields[f]);
       s += fmt::format("    wire {} = {};\n", name, any.empty() ? "1'b0" : any);

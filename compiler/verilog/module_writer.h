@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "support/source.h"
 #include "verilog/lowering.h"
@@ -12,11 +13,16 @@
 
 namespace gapps::vlog {
 
+// Per pair, the fields its block's selector carries (a wire p<k>_<goal>_<field>
+// exists for them): every field in a flat program and at the top of the tree;
+// in a product's part, the fields some pair of that part may set.
+std::vector<std::vector<char>> carriedFields(const Program& p);
+
 class ModuleWriter {
 public:
   ModuleWriter(const Program& p, const SourceManager& sm, const EmitOptions& o, const VerilogNames& names,
                ExprLowering& low)
-      : p_(p), dag_(p.dag), sm_(sm), opts_(o), names_(names), low_(low) {}
+      : p_(p), dag_(p.dag), sm_(sm), opts_(o), names_(names), low_(low), carried_(carriedFields(p)) {}
 
   std::string coreModule(EmitResult* r);
   std::string topModule();
@@ -40,8 +46,10 @@ private:
   std::string treeSelectors();
   // The wires of block b under `prefix`: the selectors of the products in it
   // (their parts first), then its own, ending in <prefix>any and <prefix>out,
-  // whose data is the fields and then a set bit for each field of `need`.
-  std::string blockSelector(const Block& b, const std::string& prefix, const std::vector<size_t>& need);
+  // whose data is the fields of `out` in order and then a set bit for each
+  // field of `need`.
+  std::string blockSelector(const Block& b, const std::string& prefix, const std::vector<size_t>& out,
+                            const std::vector<size_t>& need);
   // The fields some pair below item `it` sets.
   std::vector<char> maySet(const Item& it) const;
   std::vector<char> maySet(const Block& b) const;
@@ -52,6 +60,7 @@ private:
   const EmitOptions& opts_;
   const VerilogNames& names_;
   ExprLowering& low_;
+  std::vector<std::vector<char>> carried_;  // carriedFields(p_)
 };
 
 }  // namespace gapps::vlog

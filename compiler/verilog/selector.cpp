@@ -39,6 +39,7 @@ std::string SelectorWriter::text() const {
   // a level (2 against 3). From 4 pairs on the tree is shallower and takes no
   // more LUTs than the chain (bench/results/selector.md). Cost: none in cells.
   const bool chain = spec_.kind == SelectorKind::Linear || n <= 3;
+  if (spec_.dontCareDefault && n >= 1) return partText(chain, vec);
   if (chain) {
     if (spec_.kind == SelectorKind::Linear)
       s += "    // ---- selector `linear`, generated: a priority chain of 2:1 muxes from the last pair\n";
@@ -105,6 +106,44 @@ std::string SelectorWriter::text() const {
   return s;
 }
 
+// A part's selector (spec_.dontCareDefault): as text() with the last pair in
+// the defaults' place, its condition never tested; sel_any the OR of all the
+// conditions. Chain: N - 1 muxes; tree: over N leaves, ceil(log2 N) levels.
+std::string SelectorWriter::partText(bool chain, const std::string& vec) const {
+  const size_t n = spec_.conds.size();
+  std::string s;
+  s += fmt::format(
+      "    // ---- a product part's selector, {}: its output matters only where one of its {} pairs\n"
+      "    // is true, so the last pair stands where the defaults would (never tested).\n",
+      chain ? "a priority chain" : "a tree of first-valid nodes (as the program's, over the pairs only)", n);
+  if (chain) {
+    for (size_t i = n; i-- > 0;) {
+      if (i + 1 == n) {
+        s += fmt::format("    wire {}{} = {};\n", vec, sel(fmt::format("chain_{}", i)), spec_.data[i]);
+        continue;
+      }
+      s += muxWire(vec, sel(fmt::format("chain_{}", i)), spec_.conds[i], spec_.data[i],
+                   sel(fmt::format("chain_{}", i + 1)));
+    }
+    s += fmt::format("    wire {}{} = {};\n", vec, sel("out"), sel("chain_0"));
+  } else {
+    // treeNode over leaves 0..n-1 with leaf n-1 as the always-valid end.
+    SelectorSpec head = spec_;
+    head.conds.pop_back();
+    SelectorWriter w(head);
+    w.lastData_ = spec_.data[n - 1];
+    s += w.treeNode(0, n - 1, n - 1, vec);
+    s += fmt::format("    wire {}{} = {};\n", vec, sel("out"), nodeDOf(w, 0, n - 1, n - 1));
+    // The tree's spine ORs the pairs before the last: one OR more for it.
+    s += fmt::format("    wire {} = {} | {};\n", sel("any"), w.nodeV(0, n - 2), spec_.conds[n - 1]);
+    return s;
+  }
+  s += fmt::format("    wire {} = |{{", sel("any"));
+  for (size_t i = 0; i < n; ++i) s += (i == 0 ? "" : i % 4 == 0 ? ",\n        " : ", ") + spec_.conds[i];
+  s += "};\n";
+  return s;
+}
+
 // The wires of the log selector's subtree over leaves a..b (leaf n: the
 // defaults), children first. The caller names the node with nodeV/nodeD. A
 // node holding the defaults has no select of its own to make (it is valid),
@@ -129,7 +168,7 @@ std::string SelectorWriter::nodeV(size_t a, size_t b) const {
   return a == b ? spec_.conds[a] : fmt::format("{}{}_{}_v", spec_.prefix, a, b);
 }
 std::string SelectorWriter::nodeD(size_t a, size_t b, size_t n) const {
-  if (a == b) return a == n ? sel("dflt") : spec_.data[a];
+  if (a == b) return a == n ? (lastData_.empty() ? sel("dflt") : lastData_) : spec_.data[a];
   return b == n ? fmt::format("{}{}_dflt_d", spec_.prefix, a) : fmt::format("{}{}_{}_d", spec_.prefix, a, b);
 }
 

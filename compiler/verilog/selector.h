@@ -19,6 +19,10 @@ struct SelectorSpec {
   std::vector<std::string> conds;  // pair k's condition wire, in priority order
   std::vector<std::string> data;   // pair k's data (its field wires concatenated)
   std::string prefix;              // of the selector's own wires (VerilogNames::sel)
+  // The output matters only where some pair is true (a part of a product: the
+  // product applies only where every part does): the last pair takes the
+  // defaults' place, one mux fewer, and a level fewer where N is a power of two.
+  bool dontCareDefault = false;
 };
 
 class SelectorWriter {
@@ -33,8 +37,11 @@ private:
   std::string nodeV(size_t a, size_t b) const;
   std::string nodeD(size_t a, size_t b, size_t n) const;
   std::string sel(const std::string& rest) const { return spec_.prefix + rest; }
+  std::string partText(bool chain, const std::string& vec) const;
+  static std::string nodeDOf(const SelectorWriter& w, size_t a, size_t b, size_t n) { return w.nodeD(a, b, n); }
 
   SelectorSpec spec_;
+  std::string lastData_;  // partText: the data of the leaf in the defaults' place
 };
 
 }  // namespace gapps::vlog
