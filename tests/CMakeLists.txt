@@ -24,11 +24,11 @@ add_test(NAME cli COMMAND ${T}/cli/run.sh ${GAPPS})
 add_test(NAME check_cli COMMAND ${T}/check/run.sh ${GAPPS})
 # Co-simulation (tests/cosim): Verilator against the evaluator, Icarus test benches. Built
 # models are cached in the build directory, so a second run skips the Verilator builds.
-foreach(t rules corrupt random)
+foreach(t rules corrupt random factor)
   add_test(NAME cosim_${t} COMMAND ${T}/cosim/${t}.sh ${GAPPS} ${CACHE_DIR} $<TARGET_FILE:gapps-gen>)
 endforeach()
 add_test(NAME cosim_testbench COMMAND ${T}/cosim/testbench.sh ${GAPPS})
-set_tests_properties(cosim_rules cosim_corrupt cosim_random cosim_testbench PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
+set_tests_properties(cosim_rules cosim_corrupt cosim_random cosim_factor cosim_testbench PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)
 # The serial register interface driven bit by bit, and the closed loop with plants (sim/plants).
 foreach(t uart plant)
   add_test(NAME cosim_${t} COMMAND ${T}/cosim/${t}.sh ${GAPPS} ${CACHE_DIR})

@@ -66,6 +66,7 @@ private:
   // ---- syntax of patterns, Rex and goals (syntax.cpp) ------------------------
   int fieldRef(const SExpr* e);
   const Term* normalizePattern(const Term* p);
+  const Term* stringTerm(const SExpr* e);
   const Term* pattern(const SExpr* e, Scope& scope);
   const Term* rex(const SExpr* e, Scope& scope);
   const Term* callArg(const SExpr* e, Scope& scope);

@@ -44,10 +44,19 @@ const Term* FrontEnd::normalizePattern(const Term* p) {
   return p;
 }
 
+// A string literal, its first place in the source recorded: the string tables
+// of the fields are in that order (Module::stringFirst), whatever order the
+// reduction lowers them in.
+const Term* FrontEnd::stringTerm(const SExpr* e) {
+  auto [it, fresh] = mod_.stringFirst.emplace(e->text, e->loc);
+  if (!fresh && e->loc < it->second) it->second = e->loc;
+  return terms_.str(e->text, e->loc);
+}
+
 const Term* FrontEnd::pattern(const SExpr* e, Scope& scope) {
   switch (e->kind) {
     case SExprKind::Int: return terms_.integer(e->ival, e->loc);
-    case SExprKind::String: return terms_.str(e->text, e->loc);
+    case SExprKind::String: return stringTerm(e);
     case SExprKind::Symbol:
       if (e->text[0] == '?') return terms_.var(scope.var(e->text), terms_.intern(e->text), e->loc);
       return terms_.sym(e->text, e->loc);
@@ -77,7 +86,7 @@ const Term* FrontEnd::boundSymbol(const SExpr* e, Scope& scope) {
 const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
   switch (e->kind) {
     case SExprKind::Int: return terms_.integer(e->ival, e->loc);
-    case SExprKind::String: return terms_.str(e->text, e->loc);
+    case SExprKind::String: return stringTerm(e);
     case SExprKind::Symbol: {
       const std::string& n = e->text;
       if (const Term* b = boundSymbol(e, scope)) return b;

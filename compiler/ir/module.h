@@ -96,6 +96,9 @@ struct Module {
   std::vector<GoalRule> conjRules;                     // conjunctive heads, source order
   std::vector<MergeDef> mergeability;                  // per field (body null: default)
   std::vector<MergeDef> merge;
+  // Each string literal's first place in the source (all files): the order of
+  // the string tables, independent of the order the reduction meets them.
+  std::map<std::string, Loc> stringFirst;
   const Term* topGoal = nullptr;
   int topVars = 0;
   Loc topLoc;

@@ -294,7 +294,7 @@ void Reducer::buildStringTables() {
         stack.push_back(nd.args[2]);
       }
     }
-    const auto& locs = lower_.stringLocs();
+    const auto& locs = mod_.stringFirst;
     std::sort(found.begin(), found.end(), [&](const std::string& a, const std::string& b) {
       auto ia = locs.find(a), ib = locs.find(b);
       Loc la = ia == locs.end() ? Loc{} : ia->second, lb = ib == locs.end() ? Loc{} : ib->second;

@@ -100,11 +100,7 @@ NodeId RexLowering::lowerBool(const Term* t) {
 NodeId RexLowering::lowerUncached(const Term* t) {
   switch (t->kind) {
     case TermKind::Int: return dag_.constInt(t->ival);
-    case TermKind::Str: {
-      auto it = stringLocs_.find(*t->name);
-      if (it == stringLocs_.end() || t->loc < it->second) stringLocs_[*t->name] = t->loc;
-      return dag_.constStr(*t->name);
-    }
+    case TermKind::Str: return dag_.constStr(*t->name);
     case TermKind::Var:
       diags_.error(t->loc, fmt::format("compile-time variable '{}' is still unbound where its value is needed",
                                        t->name ? *t->name : "?"),

@@ -25,8 +25,6 @@ public:
   NodeId lower(const Term* t);
   // Lowers where a bool is expected: the literals 0 and 1 are accepted as false/true.
   NodeId lowerBool(const Term* t);
-  // The earliest source location of each string literal (for the field string tables).
-  const std::unordered_map<std::string, Loc>& stringLocs() const { return stringLocs_; }
 
 private:
   NodeId lowerUncached(const Term* t);
@@ -42,7 +40,6 @@ private:
   std::vector<NodeId> inputNodes_;
   absl::flat_hash_map<const Term*, NodeId> byPtr_;
   absl::flat_hash_map<const Term*, NodeId, TermHash, TermEq> byValue_;
-  std::unordered_map<std::string, Loc> stringLocs_;
   // The defrex expansions in progress, outermost first. Their notes are made
   // only for a message: formatting every call's text as it was expanded would
   // cost O(size of the call) per expansion.

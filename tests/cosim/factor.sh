@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Independent conjunctions: the factored circuit of programs with products
+# (gapps-gen --kind factor, a mix that includes coupled fields and shared
+# bindings, and bench-factor) co-simulates against the evaluator of the FLAT
+# program (--flat-reference) with both selectors and 0 mismatches; and yosys
+# proves the factored core equal to the flat one (gapps equiv --flat) on every
+# example and on generated programs, and refutes a mutated copy.
+# Usage: tests/cosim/factor.sh GAPPS CACHE_DIR GAPPS_GEN
+source "$(dirname "$0")/lib.sh"
+gapps=$1
+cache=$2
+gen=$3
+need verilator
+need yosys
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+mkdir -p "$cache/programs"
+progs=()
+for spec in factor:1:4 factor:2:4 factor:8:4 factor:11:2 bench-factor:6:6; do
+  IFS=: read -r kind seed size <<<"$spec"
+  prog="$cache/programs/${kind}_${seed}_$size.gapps"
+  "$gen" --kind "$kind" --seed "$seed" --size "$size" -o "$prog"
+  if ! "$gapps" reduce "$prog" 2>/dev/null | tail -1 | grep -q product; then
+    fail "$spec: expected a factored program"
+    continue
+  fi
+  progs+=("$prog")
+  rc=0
+  "$gapps" cosim "$prog" --flat-reference --selector both --vectors 20000 --seed "$seed" --cache-dir "$cache" \
+    --no-progress >"$tmp/cosim.log" 2>&1 || rc=$?
+  if [ "$rc" != 0 ]; then
+    fail "$spec: gapps cosim --flat-reference exited $rc"
+    tail -30 "$tmp/cosim.log" >&2
+    continue
+  fi
+  expect_clean "$tmp/cosim.log" 20000 2
+done
+# Formal: factored = flat (the combinational core; the registered module is the
+# same registers around it) for every example and the generated programs whose
+# flat circuit is small.
+for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}"; do
+  rc=0
+  "$gapps" equiv --flat --core-only "$prog" >"$tmp/equiv.log" 2>&1 || rc=$?
+  if [ "$rc" != 0 ] || ! grep -q "core (combinational): proved equivalent" "$tmp/equiv.log"; then
+    fail "$(basename "$prog"): gapps equiv --flat did not prove it (exit $rc)"
+    tail -20 "$tmp/equiv.log" >&2
+  fi
+done
+# The proof can fail: a mutated factored circuit (one merged field's source
+# swapped for the default) is refuted against the flat one.
+"$gapps" emit "$root/rules/diff_drive.gapps" -o "$tmp/fa" >/dev/null 2>&1
+"$gapps" emit --no-factor "$root/rules/diff_drive.gapps" -o "$tmp/fl" >/dev/null 2>&1
+sed -E 's/^(    wire \[2:0\] sel_x0_speech = ).*;(.*)$/\13'"'"'d0;\2/' "$tmp/fa/diff_drive.v" >"$tmp/mut.v"
+if cmp -s "$tmp/mut.v" "$tmp/fa/diff_drive.v"; then
+  fail "the mutation did not apply (the factored diff_drive has no sel_x0_speech wire)"
+else
+  rc=0
+  "$gapps" equiv --core-only --verilog "$tmp/fl/diff_drive.v" "$tmp/mut.v" >"$tmp/mut.log" 2>&1 || rc=$?
+  if [ "$rc" != 1 ] || ! grep -q "NOT equivalent" "$tmp/mut.log"; then
+    fail "a mutated factored circuit was not refuted (exit $rc)"
+    tail -20 "$tmp/mut.log" >&2
+  fi
+fi
+finish
