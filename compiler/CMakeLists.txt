@@ -1,7 +1,7 @@
 # The compiler, one library per phase, in pipeline order (docs/architecture.md):
 #
 #   support   files, locations, diagnostics, exact integers, atomic writes
-#   ir        the data the phases hand on: compile-time terms, the checked Module,
+#   ir        the data the phases hand on: compile-time terms, goals, the checked Module,
 #             the expression DAG, the reduced Program, the reference evaluator
 #   frontend  source text -> Module                     (support, ir)
 #   reduce    Module -> Program: goal reduction, Rex lowering  (ir)
@@ -29,7 +29,7 @@ gapps_library(gapps_support
   SOURCES support/source.cpp support/int128.cpp support/output.cpp
   PUBLIC fmt::fmt)
 gapps_library(gapps_ir
-  SOURCES ir/term.cpp ir/module.cpp ir/ops.cpp ir/expr.cpp ir/program.cpp ir/eval.cpp
+  SOURCES ir/term.cpp ir/goal.cpp ir/module.cpp ir/ops.cpp ir/expr.cpp ir/program.cpp ir/eval.cpp
   PUBLIC gapps_support absl::flat_hash_map absl::flat_hash_set absl::hash absl::inlined_vector)
 gapps_library(gapps_frontend
   SOURCES frontend/reader.cpp frontend/frontend.cpp frontend/declarations.cpp frontend/syntax.cpp

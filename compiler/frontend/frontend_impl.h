@@ -4,6 +4,7 @@
 //   frontend.cpp      files, includes and the two passes over the forms
 //   declarations.cpp  module, inputs, fields, constants, defrex, defgoalr, merges, top-goal
 //   syntax.cpp        the syntax of patterns, Rex expressions and goals, to template terms
+//                     and goal trees (ir/goal.h)
 #pragma once
 
 #include <map>
@@ -73,11 +74,11 @@ private:
   // (its value); nullptr for any other symbol.
   const Term* boundSymbol(const SExpr* e, Scope& scope);
   std::string scopeList(const Scope& s);
-  const Term* goal(const SExpr* e, Scope& scope);
+  const Goal* goal(const SExpr* e, Scope& scope);
 
   SourceManager& sm_;
-  // The s-expressions live only as long as the front end: the Module holds terms
-  // and strings, never an SExpr, so they are freed before the reduction starts
+  // The s-expressions live only as long as the front end: the Module holds terms,
+  // goals and strings, never an SExpr, so they are freed before the reduction starts
   // (O(source size), tens of bytes a node: memory the reduction then reuses
   // instead of faulting in; bench/results/history.md).
   SExprArena sarena_;

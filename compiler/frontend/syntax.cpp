@@ -1,5 +1,6 @@
 // The front end's syntax checks: patterns, Rex expressions and goals checked
-// for shape (arity, known names) and converted to template terms (frontend_impl.h).
+// for shape (arity, known names) and converted to template terms and goal trees
+// (frontend_impl.h).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -153,15 +154,16 @@ std::string FrontEnd::scopeList(const Scope& s) {
   return out + ")";
 }
 
-// A goal expression, normalized. nullptr after an error.
-const Term* FrontEnd::goal(const SExpr* e, Scope& scope) {
+// A goal expression, normalized, as a goal tree (goal.h): an n-ary and folded
+// left into binary ones. nullptr after an error.
+const Goal* FrontEnd::goal(const SExpr* e, Scope& scope) {
   if (!e->isList() || e->size() == 0 || !e->kids[0]->isSym() || e->square) {
     diags_.error(e->loc, fmt::format("expected a goal (do, and, or, not, if, ach, maint, prio, prio-and), found '{}'",
                                      toString(e)));
     return nullptr;
   }
   const std::string& h = e->kids[0]->text;
-  const Term* headSym = terms_.sym(h, e->kids[0]->loc);
+  GoalArena& goals = *mod_.goals;
   size_t n = e->size() - 1;
   auto need = [&](bool ok, const char* shape) {
     if (!ok) diags_.error(e->loc, fmt::format("malformed '{}': expected {}", h, shape));
@@ -172,14 +174,14 @@ const Term* FrontEnd::goal(const SExpr* e, Scope& scope) {
     int fi = fieldRef(e->kids[1]);
     const Term* v = rex(e->kids[2], scope);
     if (fi < 0) return nullptr;
-    return terms_.list({headSym, terms_.integer(fi, e->kids[1]->loc), v}, e->loc);
+    return goals.doGoal(static_cast<uint32_t>(fi), v, e->loc, terms_);
   }
   if (h == "and" || h == "or" || h == "prio" || h == "prio-and") {
     if (!need(n >= 1, "at least one goal")) return nullptr;
-    std::vector<const Term*> gs;
+    std::vector<const Goal*> gs;
     bool ok = true;
     for (size_t i = 1; i < e->size(); ++i) {
-      const Term* g = goal(e->kids[i], scope);
+      const Goal* g = goal(e->kids[i], scope);
       ok = ok && g;
       gs.push_back(g);
     }
@@ -196,27 +198,25 @@ const Term* FrontEnd::goal(const SExpr* e, Scope& scope) {
     if (gs.size() == 1 && h != "prio" && h != "prio-and") return gs[0];
     if (h == "and") {
       // n-ary and folds left: (and (and A B) C)
-      const Term* acc = gs[0];
-      for (size_t i = 1; i < gs.size(); ++i) acc = terms_.list({headSym, acc, gs[i]}, e->loc);
+      const Goal* acc = gs[0];
+      for (size_t i = 1; i < gs.size(); ++i) acc = goals.node(GoalForm::And, {acc, gs[i]}, e->loc, terms_);
       return acc;
     }
-    gs.insert(gs.begin(), headSym);
-    return terms_.list(std::move(gs), e->loc);
+    const GoalForm f = h == "or" ? GoalForm::Or : h == "prio" ? GoalForm::Prio : GoalForm::PrioAnd;
+    return goals.node(f, gs.data(), gs.size(), e->loc, terms_);
   }
   if (h == "not") {
     if (!need(n == 1, "(not GOAL)")) return nullptr;
-    const Term* g = goal(e->kids[1], scope);
-    return g ? terms_.list({headSym, g}, e->loc) : nullptr;
+    const Goal* g = goal(e->kids[1], scope);
+    return g ? goals.node(GoalForm::Not, {g}, e->loc, terms_) : nullptr;
   }
   if (h == "if") {
     if (!need(n == 2 || n == 3, "(if REX GOAL [GOAL])")) return nullptr;
     const Term* c = rex(e->kids[1], scope);
-    const Term* a = goal(e->kids[2], scope);
-    const Term* b = n == 3 ? goal(e->kids[3], scope) : nullptr;
+    const Goal* a = goal(e->kids[2], scope);
+    const Goal* b = n == 3 ? goal(e->kids[3], scope) : nullptr;
     if (!a || (n == 3 && !b)) return nullptr;
-    std::vector<const Term*> kids = {headSym, c, a};
-    if (b) kids.push_back(b);
-    return terms_.list(std::move(kids), e->loc);
+    return goals.ifGoal(c, a, b, e->loc, terms_);
   }
   if (h == "ach" || h == "maint") {
     if (!need(n == 1 || n == 2, "(ach PATTERN [ARGS])")) return nullptr;
@@ -230,13 +230,15 @@ const Term* FrontEnd::goal(const SExpr* e, Scope& scope) {
         args.push_back(rex(a, scope));
     }
     Loc aloc = n == 2 ? e->kids[2]->loc : e->loc;
-    return terms_.list({headSym, pat, terms_.list(std::move(args), aloc, true)}, e->loc);
+    // The goal stays the term (ach PAT [ARGS]): it is what the reducer unifies
+    // with rule heads, memoizes and prints.
+    const Term* t = terms_.list({terms_.sym(h, e->kids[0]->loc), pat, terms_.list(std::move(args), aloc, true)}, e->loc);
+    return goals.achGoal(h == "maint", t, terms_);
   }
   diags_.error(e->kids[0]->loc, fmt::format("unknown goal form '{}': expected do, and, or, not, if, ach, maint, "
                                             "prio or prio-and",
                                             h));
   return nullptr;
 }
-
 
 }  // namespace gapps::front

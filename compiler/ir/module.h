@@ -1,20 +1,23 @@
 // The checked program: declarations, rules and the top goal of a .gapps file.
 //
 // The front end (frontend.cpp) builds a Module from the s-expressions of a file
-// and the files it includes. Goals, patterns and Rex expressions stay Terms
-// (term.h): compile-time variables of a rule are template-local (0..nvars-1) and
-// are renamed apart at each use by TermArena::instantiate. A rule's Rex
+// and the files it includes. Goals are trees of the goal IR (goal.h), which the
+// Module owns; patterns and Rex expressions are Terms (term.h). Compile-time
+// variables of a rule are template-local (0..nvars-1) and are renamed apart at
+// each use (TermArena::instantiate, GoalArena::instantiate). A rule's Rex
 // parameters are template variables too, bound to the caller's Rex expressions
 // when the rule is applied, so one substitution mechanism serves both.
 #pragma once
 
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "ir/expr.h"
-#include "support/source.h"
+#include "ir/goal.h"
 #include "ir/term.h"
+#include "support/source.h"
 
 namespace gapps {
 
@@ -70,7 +73,7 @@ struct GoalHead {
 
 struct GoalRule {
   std::vector<GoalHead> heads;  // one, or two for a conjunctive head
-  const Term* body;
+  const Goal* body;
   int nvars;
   Loc loc;
   std::string headText;
@@ -96,7 +99,9 @@ struct Module {
   std::vector<GoalRule> conjRules;                     // conjunctive heads, source order
   std::vector<MergeDef> mergeability;                  // per field (body null: default)
   std::vector<MergeDef> merge;
-  const Term* topGoal = nullptr;
+  const Goal* topGoal = nullptr;
+  // The goals of the rules and the top goal (the reducer makes its own).
+  std::unique_ptr<GoalArena> goals = std::make_unique<GoalArena>();
   int topVars = 0;
   Loc topLoc;
 

@@ -122,6 +122,11 @@ public:
   // have recursed past kMaxTermDepth). Sticky.
   bool overflowed() const { return overflow_; }
   void enableGrowthChecks() { checking_ = true; }
+  // Something built as a list term of this depth and tree size would be (a goal
+  // node, goal.h) is checked against the limits as that term would be. O(1).
+  void checkBuilt(int depth, uint32_t treeSize) {
+    if (checking_ && (depth > kMaxTermDepth || treeSize > kMaxTermSize)) overflow_ = true;
+  }
   // True once after an overflow, for the one place that reports it.
   bool takeOverflowReport() {
     bool first = overflow_ && !overflowReported_;

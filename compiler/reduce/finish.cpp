@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <optional>
 #include <string>
 #include <unordered_set>
 #include <vector>
@@ -147,9 +148,9 @@ std::string atomText(const Term* t) {
 }  // namespace
 
 std::string Reducer::goalHead(const Term* g) const {
-  const Form f = formOf(g);
-  if ((f == Form::Ach || f == Form::Maint) && g->size() > 1) return g->head() + "_" + atomText(g->kids[1]);
-  if (f == Form::And && g->size() > 1) {
+  const std::optional<GoalForm> f = goalFormOf(g->head());
+  if ((f == GoalForm::Ach || f == GoalForm::Maint) && g->size() > 1) return g->head() + "_" + atomText(g->kids[1]);
+  if (f == GoalForm::And && g->size() > 1) {
     std::string s;
     for (size_t i = 1; i < g->size(); ++i) s += (i > 1 ? "_and_" : "") + goalHead(g->kids[i]);
     return s;

@@ -25,7 +25,7 @@ bool Reducer::matchHead(const GoalHead& h, const Term* goal, int base, Env& env)
 // substituted into the body; only bindings of the caller's variables are kept
 // in the environment handed on (so binding chains stay short).
 Res Reducer::applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env callerEnv) {
-  const Term* body = terms_.instantiateResolved(r.body, base, e);
+  const Goal* body = goals_.instantiate(r.body, base, e, terms_);
   Env out = callerEnv;
   std::vector<std::pair<int, const Term*>> kept;
   for (Env b = e; b != callerEnv && b; b = b->parent)
@@ -50,7 +50,8 @@ Res Reducer::applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env
   return p;
 }
 
-Res Reducer::evalGoal(const Term* g, Env env) {
+Res Reducer::evalGoal(const Goal* goal, Env env) {
+  const Term* g = goal->term;  // (ach PAT [ARGS]): what is matched, memoized and printed
   const Term* rg = terms_.resolve(g, env);
   checkGrowth(g->loc, "a goal", g);
   if (rg->ground) {
@@ -71,14 +72,14 @@ Res Reducer::evalGoal(const Term* g, Env env) {
     onChain_.insert(key);
   ResBuilder out;
   bool matched = false;
-  for (size_t ri : rules_.candidates(g->kids[0]->name == maintName_, g->kids[1], env)) {
+  for (size_t ri : rules_.candidates(goal->form == GoalForm::Maint, g->kids[1], env)) {
     const GoalRule& r = mod_.rules[ri];
     int base = terms_.freshVars(r.nvars);
     Env e = env;
     if (!matchHead(r.heads[0], g, base, e)) continue;
     matched = true;
     Res p = applyRule(r, g, base, e, env);
-    checkSize(out.size + p.size(), g);
+    checkSize(out.size + p.size(), goal);
     out.add(std::move(p));
   }
   if (rg->ground)

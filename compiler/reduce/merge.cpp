@@ -13,25 +13,25 @@
 
 namespace gapps::reduction {
 
-Res Reducer::evalAnd(const Term* g, Env env) {
-  const Term* A = g->kids[1];
-  const Term* B = g->kids[2];
-  auto isGoal = [this](const Term* t) {
-    Form f = formOf(t);
-    return f == Form::Ach || f == Form::Maint;
-  };
-  if (!mod_.conjRules.empty() && isGoal(A) && isGoal(B)) {
+Res Reducer::evalAnd(const Goal* g, Env env) {
+  const Goal* A = g->kids[0];
+  const Goal* B = g->kids[1];
+  if (!mod_.conjRules.empty() && A->isAchMaint() && B->isAchMaint()) {
     ResBuilder out;
     bool any = false;
+    // The goal a conjunctive rule is applied to, as a term (for the memo of
+    // origins, the chain of goals and messages): made once, when a rule matches.
+    const Term* goal = nullptr;
     for (const GoalRule& r : mod_.conjRules) {
       for (int order = 0; order < 2; ++order) {
-        const Term* x = order == 0 ? A : B;
-        const Term* y = order == 0 ? B : A;
+        const Term* x = order == 0 ? A->term : B->term;
+        const Term* y = order == 0 ? B->term : A->term;
         int base = terms_.freshVars(r.nvars);
         Env e = env;
         if (!matchHead(r.heads[0], x, base, e) || !matchHead(r.heads[1], y, base, e)) continue;
         any = true;
-        Res p = applyRule(r, g, base, e, env);
+        if (!goal) goal = mk({andSym_, A->term, B->term}, g->loc);
+        Res p = applyRule(r, goal, base, e, env);
         checkSize(out.size + p.size(), g);
         out.add(std::move(p));
         break;  // each rule at most once

@@ -40,6 +40,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <optional>
 
 #include "reduce/reducer.h"
 
@@ -52,8 +53,8 @@ Reducer::Reducer(std::shared_ptr<const Module> mod, TermArena& terms, DiagEngine
   trueNode_ = conds_.trueNode();
   notSym_ = terms_.sym("not", Loc{});
   eqSym_ = terms_.sym("=", Loc{});
-  for (size_t i = 0; i < kFormCount; ++i) formNames_[i] = terms_.intern(kFormText[i]);
-  maintName_ = formNames_[static_cast<size_t>(Form::Maint)];
+  andSym_ = terms_.sym("and", Loc{});
+  maintName_ = terms_.intern("maint");
   terms_.enableGrowthChecks();  // from here on terms are built by substitution: term.h
   for (const FieldDecl& f : mod_.fields) fieldTypes_.push_back(f.type.valueType());
 }
@@ -62,7 +63,7 @@ std::unique_ptr<Program> Reducer::run() {
   if (!mod_.topGoal) return std::move(prog_);
   try {
     ctx_ = {nullptr, Loc{}};
-    const Term* top = terms_.instantiate(mod_.topGoal, terms_.freshVars(mod_.topVars));
+    const Goal* top = goals_.instantiate(mod_.topGoal, terms_.freshVars(mod_.topVars), nullptr, terms_);
     finish(eval(top, nullptr).toSeq());
   } catch (const LimitError&) {
   }
@@ -87,7 +88,7 @@ std::vector<std::pair<Loc, std::string>> Reducer::chainNotes() {
   return notes;
 }
 
-void Reducer::sizeError(const Term* g) {
+void Reducer::sizeError(const Goal* g) {
   diags_.error(g->loc,
                fmt::format("the program of '{}' grows past {} pairs (--max-pairs)", shortText(g), opts_.maxPairs),
                chainNotes());
@@ -106,13 +107,15 @@ void Reducer::growthError(Loc at, const char* what, const Term* goal) {
   throw LimitError{};
 }
 
+// By the head's name: only messages and origins print terms, once per goal.
 std::string Reducer::goalText(const Term* g, size_t limit) const {
   if (g->kind != TermKind::List) return toString(g, limit);
-  const Form f = formOf(g);
   const std::string& h = g->head();
-  if ((f == Form::Ach || f == Form::Maint) && g->size() == 3 && g->kids[2]->size() == 0)
+  const std::optional<GoalForm> f = goalFormOf(h);
+  if ((f == GoalForm::Ach || f == GoalForm::Maint) && g->size() == 3 && g->kids[2]->size() == 0)
     return "(" + h + " " + toString(g->kids[1], limit) + ")";
-  if (f == Form::And || f == Form::Or || f == Form::Not || f == Form::Prio || f == Form::PrioAnd) {
+  if (f == GoalForm::And || f == GoalForm::Or || f == GoalForm::Not || f == GoalForm::Prio ||
+      f == GoalForm::PrioAnd) {
     std::string s = "(" + h;
     for (size_t i = 1; i < g->size() && s.size() <= limit; ++i) s += " " + goalText(g->kids[i], limit);
     return s + ")";
@@ -120,101 +123,120 @@ std::string Reducer::goalText(const Term* g, size_t limit) const {
   return toString(g, limit);
 }
 
-std::string Reducer::shortText(const Term* g) const {
-  std::string s = goalText(g, 121);
+namespace {
+
+std::string cut(std::string s) {
   if (s.size() > 120) s = s.substr(0, 117) + "...";
   return s;
 }
 
+}  // namespace
+
+std::string Reducer::shortText(const Term* g) const { return cut(goalText(g, 121)); }
+std::string Reducer::shortText(const Goal* g) const { return cut(gapps::goalText(g, 121)); }
+
 // ---- the goal forms ---------------------------------------------------------
 
-Res Reducer::eval(const Term* g, Env env) {
+Res Reducer::eval(const Goal* g, Env env) {
   NestGuard nest(evalNesting_);
   if (evalNesting_ > kMaxGoalNesting) nestedTooDeep(g);
-  const Form f = formOf(g);
-  if (f == Form::Do) return evalDo(g, env);
-  if (f == Form::And) return evalAnd(g, env);
-  if (f == Form::Or) return evalOr(g, env);
-  if (f == Form::Not) {
-    const Term* n = negate(g->kids[1], g->loc);
-    return n ? eval(n, env) : Res{};
+  switch (g->form) {
+    case GoalForm::Do: return evalDo(g, env);
+    case GoalForm::And: return evalAnd(g, env);
+    case GoalForm::Or: return evalOr(g, env);
+    case GoalForm::Not: {
+      const Goal* n = negate(g->kids[0], g->loc);
+      return n ? eval(n, env) : Res{};
+    }
+    case GoalForm::If: return evalIf(g, env);
+    case GoalForm::Ach:
+    case GoalForm::Maint: return evalGoal(g, env);
+    case GoalForm::Prio: return evalPrio(g, {g->begin(), g->end()}, env);
+    case GoalForm::PrioAnd: return evalPrioAnd(g, env);
   }
-  if (f == Form::If) return evalIf(g, env);
-  if (f == Form::Ach || f == Form::Maint) return evalGoal(g, env);
-  if (f == Form::Prio) return evalPrio(g, {g->kids.begin() + 1, g->kids.end()}, env);
-  if (f == Form::PrioAnd) return evalPrioAnd(g, env);
-  if (f == Form::Empty) return {};
-  diags_.error(g->loc, fmt::format("internal: unknown goal form '{}'", g->head()));
   return {};
 }
 // eval() is on the stack twice per rule application, so every form with
 // locals of its own has a function of its own: a deep derivation's stack is
 // the sum of these frames (under AddressSanitizer, several times larger).
 
-void Reducer::nestedTooDeep(const Term* g) {
+void Reducer::nestedTooDeep(const Goal* g) {
   diags_.error(g->loc, fmt::format("goals nested deeper than {} levels in the reduction", kMaxGoalNesting),
                chainNotes());
   throw LimitError{};
 }
 
-Res Reducer::evalOr(const Term* g, Env env) {
+Res Reducer::evalOr(const Goal* g, Env env) {
   ResBuilder out;
-  for (size_t i = 1; i < g->size(); ++i) {
-    Res p = eval(g->kids[i], env);
+  for (const Goal* k : *g) {
+    Res p = eval(k, env);
     checkSize(out.size + p.size(), g);
     out.add(std::move(p));
   }
   return out.done();
 }
 
-Res Reducer::evalPrioAnd(const Term* g, Env env) {
+Res Reducer::evalPrioAnd(const Goal* g, Env env) {
   // (prio (and G1 .. Gn) (and G1 .. Gn-1) .. G1), each and folded left
-  std::vector<const Term*> alts;
-  for (size_t n = g->size() - 1; n >= 1; --n) {
-    const Term* acc = g->kids[1];
-    for (size_t i = 2; i <= n; ++i) acc = mk({terms_.sym("and", g->loc), acc, g->kids[i]}, g->loc);
+  std::vector<const Goal*> alts;
+  for (size_t n = g->nkids; n >= 1; --n) {
+    const Goal* acc = (*g)[0];
+    for (size_t i = 1; i < n; ++i) acc = goals_.node(GoalForm::And, {acc, (*g)[i]}, g->loc, terms_);
     alts.push_back(acc);
   }
   return evalPrio(g, alts, env);
 }
 
-Res Reducer::evalDo(const Term* g, Env env) {
-  const size_t f = static_cast<size_t>(g->kids[1]->ival);
+Res Reducer::evalDo(const Goal* g, Env env) {
+  const size_t f = g->field;
   const Term** act = actArena_.alloc(mod_.fields.size());
   std::fill(act, act + mod_.fields.size(), nullptr);
-  act[f] = g->kids[2];
+  act[f] = g->term;
   return Res{{RawPair{env, trueNode_, act, origin(g->loc), f < 64 ? uint64_t{1} << f : 0}}, nullptr};
 }
 
-const Term* Reducer::negate(const Term* g, Loc at) {
-  const std::string& h = g->head();
-  const Term* notS = terms_.sym("not", g->loc);
-  auto neg = [&](const Term* x) { return mk({notS, x}, x->loc); };
-  if (h == "do" || h == "%empty") return nullptr;
-  if (h == "not") return g->kids[1];
-  if (h == "and") return mk({terms_.sym("or", g->loc), neg(g->kids[1]), neg(g->kids[2])}, g->loc);
-  if (h == "or") {
-    const Term* acc = neg(g->kids[1]);
-    for (size_t i = 2; i < g->size(); ++i) acc = mk({terms_.sym("and", g->loc), acc, neg(g->kids[i])}, g->loc);
-    return acc;
+// By form, as LANGUAGE.md fixes it; each node made has the location of the
+// goal it negates, as the term (not X) it stands for had.
+const Goal* Reducer::negate(const Goal* g, Loc at) {
+  auto neg = [&](const Goal* x) { return goals_.node(GoalForm::Not, {x}, x->loc, terms_); };
+  switch (g->form) {
+    case GoalForm::Do: return nullptr;
+    case GoalForm::Not: return g->kids[0];
+    case GoalForm::And: {
+      const Goal* a = neg(g->kids[0]);
+      const Goal* b = neg(g->kids[1]);
+      return goals_.node(GoalForm::Or, {a, b}, g->loc, terms_);
+    }
+    case GoalForm::Or: {
+      const Goal* acc = neg(g->kids[0]);
+      for (size_t i = 1; i < g->nkids; ++i) acc = goals_.node(GoalForm::And, {acc, neg(g->kids[i])}, g->loc, terms_);
+      return acc;
+    }
+    case GoalForm::If: {
+      const Goal* a = neg(g->thenGoal());
+      const Goal* b = g->elseGoal() ? neg(g->elseGoal()) : nullptr;
+      return goals_.ifGoal(g->term, a, b, g->loc, terms_);
+    }
+    case GoalForm::Ach:
+    case GoalForm::Maint: {
+      const bool maint = g->form == GoalForm::Maint;
+      const Term* p = g->pattern();
+      // (not P)'s head has the goal's location, as it had when goals were terms
+      const Term* np =
+          (p->head() == "not" && p->size() == 2) ? p->kids[1] : mk({terms_.sym("not", g->loc), p}, p->loc);
+      const Term* t = mk({terms_.sym(maint ? "ach" : "maint", g->term->kids[0]->loc), np, g->args()}, g->loc);
+      return goals_.achGoal(!maint, t, terms_);
+    }
+    case GoalForm::Prio:
+    case GoalForm::PrioAnd: break;
   }
-  if (h == "if") {
-    std::vector<const Term*> k = {g->kids[0], g->kids[1], neg(g->kids[2])};
-    if (g->size() == 4) k.push_back(neg(g->kids[3]));
-    return mk(std::move(k), g->loc);
-  }
-  if (h == "ach" || h == "maint") {
-    const Term* p = g->kids[1];
-    const Term* np = (p->head() == "not" && p->size() == 2) ? p->kids[1] : mk({notS, p}, p->loc);
-    return mk({terms_.sym(h == "ach" ? "maint" : "ach", g->kids[0]->loc), np, g->kids[2]}, g->loc);
-  }
-  diags_.error(at, fmt::format("'not' cannot be applied to '{}': negate its goals instead", h),
+  diags_.error(at, fmt::format("'not' cannot be applied to '{}': negate its goals instead", goalFormName(g->form)),
                {{g->loc, "the goal negated"}});
   return nullptr;
 }
 
-Res Reducer::evalIf(const Term* g, Env env) {
-  const Term* c = g->kids[1];
+Res Reducer::evalIf(const Goal* g, Env env) {
+  const Term* c = g->term;
   int decided = -1;  // a ground condition that is constant decides the branch now
   if (c->ground) {
     NodeId n = lower_.lowerBool(c);
@@ -222,11 +244,11 @@ Res Reducer::evalIf(const Term* g, Env env) {
   }
   ResBuilder out;
   if (decided != 0) {
-    Res a = eval(g->kids[2], env);
+    Res a = eval(g->thenGoal(), env);
     out.add(wrap(conds_, decided == 1 ? trueNode_ : conds_.leaf(c), std::move(a)));
   }
-  if (g->size() == 4 && decided != 1) {
-    Res b = eval(g->kids[3], env);
+  if (g->elseGoal() && decided != 1) {
+    Res b = eval(g->elseGoal(), env);
     const CondNode* l = decided == 0 ? trueNode_ : conds_.leaf(mk({notSym_, c}, c->loc));
     checkSize(out.size + b.size(), g);
     out.add(wrap(conds_, l, std::move(b)));
@@ -234,7 +256,7 @@ Res Reducer::evalIf(const Term* g, Env env) {
   return out.done();
 }
 
-Res Reducer::evalPrio(const Term* g, const std::vector<const Term*>& alts, Env env) {
+Res Reducer::evalPrio(const Goal* g, const std::vector<const Goal*>& alts, Env env) {
   Pairs out;
   const CondNode* guards = trueNode_;
   for (size_t i = 0; i < alts.size(); ++i) {

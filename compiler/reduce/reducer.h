@@ -1,8 +1,9 @@
 // The Reducer: the state of one reduction and the members that do its jobs,
 // each job in a file of its own (internal to compiler/reduce/):
 //
-//   reduce.cpp   the goal forms: eval of do, and, or, not, if, prio, prio-and,
-//                the context of messages (the chain of goals)
+//   reduce.cpp   the goal forms: eval of do, and, or, not, if, prio, prio-and
+//                by the form of the goal tree (ir/goal.h), the context of
+//                messages (the chain of goals)
 //   goals.cpp    ach/maint goals: matching rule heads, applying rules, the
 //                memo of ground goals, goals that recur in their own reduction
 //   merge.cpp    `and`: conjunctive rules, the cross product, merging actions
@@ -25,6 +26,7 @@
 #include <absl/container/flat_hash_map.h>
 #include <absl/container/flat_hash_set.h>
 
+#include "ir/goal.h"
 #include "ir/program.h"
 #include "reduce/conditions.h"
 #include "reduce/lower_rex.h"
@@ -64,10 +66,10 @@ private:
   // The chain of goals being reduced, innermost first, as notes of a message.
   std::vector<std::pair<Loc, std::string>> chainNotes();
   // Stops once a result has more than --max-pairs pairs. O(1) unless it stops.
-  void checkSize(size_t n, const Term* g) {
+  void checkSize(size_t n, const Goal* g) {
     if (n > opts_.maxPairs) sizeError(g);
   }
-  [[noreturn]] void sizeError(const Term* g);
+  [[noreturn]] void sizeError(const Goal* g);
   // Stops once a term has grown past the limits of term.h, reporting at `at`
   // (unless the Rex lowering reported it first).
   // O(1) unless it stops: the text of `goal` is made only for the message.
@@ -75,47 +77,38 @@ private:
     if (terms_.overflowed()) growthError(at, what, goal);
   }
   [[noreturn]] void growthError(Loc at, const char* what, const Term* goal);
-  [[noreturn]] void nestedTooDeep(const Term* g);
-  // A goal as the user wrote it: (ach P) for an ach with no Rex arguments.
+  [[noreturn]] void nestedTooDeep(const Goal* g);
+  // A goal term (ach/maint, or a conjunctive rule's (and A B)) as the user wrote
+  // it: (ach P) for an ach with no Rex arguments; any other term as it prints.
+  // goalText(const Goal*) in goal.h is the same for goal trees.
   // `limit`: the text may stop once it is longer (shortText), so that naming a
   // deep goal costs O(limit), not O(size of the goal).
   std::string goalText(const Term* g, size_t limit = SIZE_MAX) const;
+  // At most 120 bytes of a goal's text (or of any term's).
   std::string shortText(const Term* g) const;
+  std::string shortText(const Goal* g) const;
   const Term* mk(std::vector<const Term*> kids, Loc loc) { return terms_.list(std::move(kids), loc); }
-
-  // The goal form of g, by the address of its interned head symbol: eval()
-  // dispatches on every goal of every derivation, where string compares would
-  // cost O(length of the head) each.
-  enum class Form { Do, And, Or, Not, If, Ach, Maint, Prio, PrioAnd, Empty, Other };
-  static constexpr size_t kFormCount = 10;
-  static constexpr const char* kFormText[kFormCount] = {"do",   "and",   "or",   "not",      "if",
-                                                        "ach",  "maint", "prio", "prio-and", "%empty"};
-  Form formOf(const Term* g) const {
-    if (g->kind != TermKind::List || g->kids.empty() || g->kids[0]->kind != TermKind::Sym) return Form::Other;
-    const std::string* h = g->kids[0]->name;
-    for (size_t i = 0; i < kFormCount; ++i)
-      if (formNames_[i] == h) return static_cast<Form>(i);
-    return Form::Other;
-  }
 
   // ---- the goal forms (reduce.cpp) ------------------------------------------
 
-  Res eval(const Term* g, Env env);
-  Res evalOr(const Term* g, Env env);
-  Res evalPrioAnd(const Term* g, Env env);
-  inline Res evalDo(const Term* g, Env env);
+  Res eval(const Goal* g, Env env);
+  Res evalOr(const Goal* g, Env env);
+  Res evalPrioAnd(const Goal* g, Env env);
+  inline Res evalDo(const Goal* g, Env env);
   // The goal (not g), pushed one level inward; nullptr for the empty program.
-  const Term* negate(const Term* g, Loc at);
-  Res evalIf(const Term* g, Env env);
-  Res evalPrio(const Term* g, const std::vector<const Term*>& alts, Env env);
+  const Goal* negate(const Goal* g, Loc at);
+  Res evalIf(const Goal* g, Env env);
+  Res evalPrio(const Goal* g, const std::vector<const Goal*>& alts, Env env);
 
   // ---- ach/maint goals (goals.cpp) ------------------------------------------
 
   // Unifies a rule head (template, renamed to `base`) with the goal (ach PAT [ARGS])
   // and binds the head's Rex parameters to the goal's argument expressions.
   bool matchHead(const GoalHead& h, const Term* goal, int base, Env& env);
+  // `goal`: the term of the goal the rule is applied to, (ach PAT [ARGS]), or
+  // (and A B) for a conjunctive rule.
   Res applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env callerEnv);
-  Res evalGoal(const Term* g, Env env);
+  Res evalGoal(const Goal* g, Env env);
   Res memoize(const Term* g, const Term* rg, Res res, Env env);
   Res memoHit(const Res& m, Env env);
   // The action array with every term resolved under env: act itself when no
@@ -124,7 +117,7 @@ private:
 
   // ---- conjunction and merging (merge.cpp) ----------------------------------
 
-  Res evalAnd(const Term* g, Env env);
+  Res evalAnd(const Goal* g, Env env);
 
   // One pair of a cross product; false if it is unmergeable at compile time.
   inline bool combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r);
@@ -220,8 +213,9 @@ private:
   const CondNode* trueNode_;
   const Term* notSym_;
   const Term* eqSym_;
-  const std::string* formNames_[kFormCount] = {};
+  const Term* andSym_;  // the head of a conjunctive rule's goal term
   const std::string* maintName_ = nullptr;
+  GoalArena goals_;  // the goals the reduction makes: rule bodies instantiated, negations, prio-and's
   Ctx ctx_{nullptr, Loc{}};
   std::vector<ChainEntry> chain_;
   std::unordered_set<std::string> onChain_;
