@@ -7,15 +7,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <sstream>
 
 #include "frontend/frontend_impl.h"
 #include "ir/ops.h"
 
 namespace gapps::front {
-
-const std::set<std::string> kGoalForms = {"do", "and", "or", "not", "if", "ach", "maint", "prio", "prio-and"};
 
 int FrontEnd::fieldRef(const SExpr* e) {
   if (e->kind == SExprKind::Int) {
@@ -108,7 +105,7 @@ const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
           return terms_.integer(0, e->loc);
         }
       } else if (!rexNames_.count(op)) {
-        if (kGoalForms.count(op) && op != "and" && op != "or" && op != "not" && op != "if")
+        if (goalFormOf(op) && op != "and" && op != "or" && op != "not" && op != "if")
           diags_.error(e->loc, fmt::format("'{}' is a goal form, not a Rex expression", op));
         else
           diags_.error(e->kids[0]->loc, fmt::format("unknown function '{}': not a built-in operator or a defrex", op));

@@ -7,7 +7,7 @@ namespace gapps {
 
 namespace {
 
-constexpr const char* kFormName[] = {"do", "ach", "maint", "and", "or", "not", "if", "prio", "prio-and"};
+constexpr const char* kFormName[kGoalFormCount] = {"do", "ach", "maint", "and", "or", "not", "if", "prio", "prio-and"};
 
 // The depth and tree size of a list term, one child at a time (as
 // TermArena::finish counts them).

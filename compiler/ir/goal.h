@@ -25,6 +25,7 @@
 namespace gapps {
 
 enum class GoalForm : uint8_t { Do, Ach, Maint, And, Or, Not, If, Prio, PrioAnd };
+constexpr size_t kGoalFormCount = 9;
 
 // The form's name as it is written: "do", "ach", ..., "prio-and".
 const char* goalFormName(GoalForm f);

@@ -148,7 +148,7 @@ std::string atomText(const Term* t) {
 }  // namespace
 
 std::string Reducer::goalHead(const Term* g) const {
-  const std::optional<GoalForm> f = goalFormOf(g->head());
+  const std::optional<GoalForm> f = headForm(g);
   if ((f == GoalForm::Ach || f == GoalForm::Maint) && g->size() > 1) return g->head() + "_" + atomText(g->kids[1]);
   if (f == GoalForm::And && g->size() > 1) {
     std::string s;

@@ -54,7 +54,8 @@ Reducer::Reducer(std::shared_ptr<const Module> mod, TermArena& terms, DiagEngine
   notSym_ = terms_.sym("not", Loc{});
   eqSym_ = terms_.sym("=", Loc{});
   andSym_ = terms_.sym("and", Loc{});
-  maintName_ = terms_.intern("maint");
+  for (size_t i = 0; i < kGoalFormCount; ++i) formNames_[i] = terms_.intern(goalFormName(static_cast<GoalForm>(i)));
+  maintName_ = formNames_[static_cast<size_t>(GoalForm::Maint)];
   terms_.enableGrowthChecks();  // from here on terms are built by substitution: term.h
   for (const FieldDecl& f : mod_.fields) fieldTypes_.push_back(f.type.valueType());
 }
@@ -107,11 +108,10 @@ void Reducer::growthError(Loc at, const char* what, const Term* goal) {
   throw LimitError{};
 }
 
-// By the head's name: only messages and origins print terms, once per goal.
 std::string Reducer::goalText(const Term* g, size_t limit) const {
   if (g->kind != TermKind::List) return toString(g, limit);
   const std::string& h = g->head();
-  const std::optional<GoalForm> f = goalFormOf(h);
+  const std::optional<GoalForm> f = headForm(g);
   if ((f == GoalForm::Ach || f == GoalForm::Maint) && g->size() == 3 && g->kids[2]->size() == 0)
     return "(" + h + " " + toString(g->kids[1], limit) + ")";
   if (f == GoalForm::And || f == GoalForm::Or || f == GoalForm::Not || f == GoalForm::Prio ||

@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <unordered_set>
 #include <utility>
@@ -87,6 +88,15 @@ private:
   // At most 120 bytes of a goal's text (or of any term's).
   std::string shortText(const Term* g) const;
   std::string shortText(const Goal* g) const;
+  // The goal form a term's head names, by the address of its interned name
+  // (O(forms) pointer compares, not string compares: an origin's text is made
+  // once per goal term of the program).
+  std::optional<GoalForm> headForm(const Term* g) const {
+    if (g->kind != TermKind::List || g->kids.empty() || g->kids[0]->kind != TermKind::Sym) return std::nullopt;
+    for (size_t i = 0; i < kGoalFormCount; ++i)
+      if (formNames_[i] == g->kids[0]->name) return static_cast<GoalForm>(i);
+    return std::nullopt;
+  }
   const Term* mk(std::vector<const Term*> kids, Loc loc) { return terms_.list(std::move(kids), loc); }
 
   // ---- the goal forms (reduce.cpp) ------------------------------------------
@@ -215,6 +225,7 @@ private:
   const Term* eqSym_;
   const Term* andSym_;  // the head of a conjunctive rule's goal term
   const std::string* maintName_ = nullptr;
+  const std::string* formNames_[kGoalFormCount] = {};  // interned goalFormName of each form
   GoalArena goals_;  // the goals the reduction makes: rule bodies instantiated, negations, prio-and's
   Ctx ctx_{nullptr, Loc{}};
   std::vector<ChainEntry> chain_;
