@@ -4,7 +4,7 @@
 # needs a tool has SKIP_RETURN_CODE 77, so ctest reports it skipped.
 find_package(GTest REQUIRED)
 add_executable(gapps_tests
-  unit/reduce_test.cpp unit/rex_test.cpp unit/diagnostics_test.cpp unit/property_test.cpp unit/eval_fast_test.cpp
+  unit/reduce_test.cpp unit/goal_test.cpp unit/rex_test.cpp unit/diagnostics_test.cpp unit/property_test.cpp unit/eval_fast_test.cpp
   unit/check_test.cpp unit/verilog_test.cpp unit/sim_test.cpp unit/synth_test.cpp unit/output_test.cpp
   unit/fuzz_regressions_test.cpp unit/uart_test.cpp unit/run_test.cpp)
 gapps_target_warnings(gapps_tests)

@@ -109,6 +109,42 @@ const Goal* GoalArena::instantiate(const Goal* g, int base, Env env, TermArena& 
   return out;
 }
 
+const Goal* GoalArena::negate(const Goal* g, TermArena& terms) {
+  auto neg = [&](const Goal* x) { return node(GoalForm::Not, {x}, x->loc, terms); };
+  switch (g->form) {
+    case GoalForm::Do:
+    case GoalForm::Prio:
+    case GoalForm::PrioAnd: return nullptr;
+    case GoalForm::Not: return g->kids[0];
+    case GoalForm::And: {
+      const Goal* a = neg(g->kids[0]);
+      const Goal* b = neg(g->kids[1]);
+      return node(GoalForm::Or, {a, b}, g->loc, terms);
+    }
+    case GoalForm::Or: {
+      const Goal* acc = neg(g->kids[0]);
+      for (size_t i = 1; i < g->nkids; ++i) acc = node(GoalForm::And, {acc, neg(g->kids[i])}, g->loc, terms);
+      return acc;
+    }
+    case GoalForm::If: {
+      const Goal* a = neg(g->thenGoal());
+      const Goal* b = g->elseGoal() ? neg(g->elseGoal()) : nullptr;
+      return ifGoal(g->term, a, b, g->loc, terms);
+    }
+    case GoalForm::Ach:
+    case GoalForm::Maint: {
+      const bool maint = g->form == GoalForm::Maint;
+      const Term* p = g->pattern();
+      // (not P)'s head has the goal's location, as when goals were terms
+      const Term* np = (p->head() == "not" && p->size() == 2) ? p->kids[1]
+                                                              : terms.list({terms.sym("not", g->loc), p}, p->loc);
+      const Term* t = terms.list({terms.sym(maint ? "ach" : "maint", g->term->kids[0]->loc), np, g->args()}, g->loc);
+      return achGoal(!maint, t, terms);
+    }
+  }
+  return nullptr;
+}
+
 // ---- text -------------------------------------------------------------------
 
 namespace {

@@ -82,6 +82,13 @@ public:
   // only the variable-holding spine is rebuilt: O(that spine plus its terms).
   const Goal* instantiate(const Goal* g, int base, Env env, TermArena& terms);
 
+  // The goal (not g) pushed one level inward, as LANGUAGE.md fixes it: De
+  // Morgan on and/or, (not (if c A B)) = (if c (not A) (not B)), (not (not G))
+  // = G, ach P = maint (not P) and back (a double not in P cancels). nullptr
+  // where it has none: do (the empty program), prio and prio-and (an error).
+  // Each node made has the location of the goal it negates. O(children).
+  const Goal* negate(const Goal* g, TermArena& terms);
+
 private:
   const Goal* finish(Goal&& g, const Goal* const* kids, size_t n, TermArena& terms);
   ArrayArena<Goal> nodes_;

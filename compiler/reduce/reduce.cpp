@@ -33,6 +33,9 @@
 // goals are memoized; conditions are shared trees, so a cross product costs
 // O(1) per pair plus one term per field.
 //
+// A goal is a tree of the goal IR (ir/goal.h): eval switches on its form, and a
+// rule's body is instantiated as a tree, its ground subtrees shared.
+//
 // This file: the forms other than ach/maint (goals.cpp) and and (merge.cpp),
 // and the context of messages; the Reducer's layout is in reducer.h.
 #include "reduce/reduce.h"
@@ -195,44 +198,15 @@ Res Reducer::evalDo(const Goal* g, Env env) {
   return Res{{RawPair{env, trueNode_, act, origin(g->loc), f < 64 ? uint64_t{1} << f : 0}}, nullptr};
 }
 
-// By form, as LANGUAGE.md fixes it; each node made has the location of the
-// goal it negates, as the term (not X) it stands for had.
+// Negation itself is a transformation of the tree (GoalArena::negate); what it
+// leaves undefined is an error here, where the goal's context is known.
 const Goal* Reducer::negate(const Goal* g, Loc at) {
-  auto neg = [&](const Goal* x) { return goals_.node(GoalForm::Not, {x}, x->loc, terms_); };
-  switch (g->form) {
-    case GoalForm::Do: return nullptr;
-    case GoalForm::Not: return g->kids[0];
-    case GoalForm::And: {
-      const Goal* a = neg(g->kids[0]);
-      const Goal* b = neg(g->kids[1]);
-      return goals_.node(GoalForm::Or, {a, b}, g->loc, terms_);
-    }
-    case GoalForm::Or: {
-      const Goal* acc = neg(g->kids[0]);
-      for (size_t i = 1; i < g->nkids; ++i) acc = goals_.node(GoalForm::And, {acc, neg(g->kids[i])}, g->loc, terms_);
-      return acc;
-    }
-    case GoalForm::If: {
-      const Goal* a = neg(g->thenGoal());
-      const Goal* b = g->elseGoal() ? neg(g->elseGoal()) : nullptr;
-      return goals_.ifGoal(g->term, a, b, g->loc, terms_);
-    }
-    case GoalForm::Ach:
-    case GoalForm::Maint: {
-      const bool maint = g->form == GoalForm::Maint;
-      const Term* p = g->pattern();
-      // (not P)'s head has the goal's location, as it had when goals were terms
-      const Term* np =
-          (p->head() == "not" && p->size() == 2) ? p->kids[1] : mk({terms_.sym("not", g->loc), p}, p->loc);
-      const Term* t = mk({terms_.sym(maint ? "ach" : "maint", g->term->kids[0]->loc), np, g->args()}, g->loc);
-      return goals_.achGoal(!maint, t, terms_);
-    }
-    case GoalForm::Prio:
-    case GoalForm::PrioAnd: break;
+  if (g->form == GoalForm::Prio || g->form == GoalForm::PrioAnd) {
+    diags_.error(at, fmt::format("'not' cannot be applied to '{}': negate its goals instead", goalFormName(g->form)),
+                 {{g->loc, "the goal negated"}});
+    return nullptr;
   }
-  diags_.error(at, fmt::format("'not' cannot be applied to '{}': negate its goals instead", goalFormName(g->form)),
-               {{g->loc, "the goal negated"}});
-  return nullptr;
+  return goals_.negate(g, terms_);
 }
 
 Res Reducer::evalIf(const Goal* g, Env env) {

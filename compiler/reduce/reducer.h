@@ -105,7 +105,8 @@ private:
   Res evalOr(const Goal* g, Env env);
   Res evalPrioAnd(const Goal* g, Env env);
   inline Res evalDo(const Goal* g, Env env);
-  // The goal (not g), pushed one level inward; nullptr for the empty program.
+  // The goal (not g), pushed one level inward (GoalArena::negate); nullptr for
+  // the empty program, and after the error of negating a prio or prio-and at `at`.
   const Goal* negate(const Goal* g, Loc at);
   Res evalIf(const Goal* g, Env env);
   Res evalPrio(const Goal* g, const std::vector<const Goal*>& alts, Env env);
