@@ -16,6 +16,10 @@
 #include "reduce/conditions.h"
 #include "support/source.h"
 
+namespace gapps {
+struct Goal;
+}
+
 namespace gapps::reduction {
 
 struct ProductRec;
@@ -159,6 +163,7 @@ struct ProductRec {
   SeqParts parts;  // two or more, none empty
   Env base;        // the parts' pairs' environments extend it (nullptr once closed)
   const OriginRec* flatOrigin;
+  const Goal* goal = nullptr;  // the `and`, for a message
   size_t pairs = 0;  // the factored pairs below it
   uint64_t flat = 0;  // the pairs of its expansion (saturating)
 };

@@ -14,13 +14,21 @@ namespace gapps::reduction {
 
 namespace {
 
-void collectVars(const Term* t, std::vector<int>& out) {
+// The variables of t after env (each variable resolved to what it is bound to).
+void collectVars(TermArena& terms, const Term* t, Env env, std::vector<int>& out) {
   if (t->ground) return;
+  t = TermArena::walk(t, env);
   if (t->kind == TermKind::Var) {
     out.push_back(t->var);
     return;
   }
-  for (const Term* k : t->kids) collectVars(k, out);
+  for (const Term* k : t->kids) collectVars(terms, k, env, out);
+}
+
+void collectVars(TermArena& terms, const Goal* g, Env env, std::vector<int>& out) {
+  if (g->ground) return;
+  if (g->term) collectVars(terms, g->term, env, out);
+  for (const Goal* k : *g) collectVars(terms, k, env, out);
 }
 
 }  // namespace
@@ -34,13 +42,11 @@ Env Reducer::rebase(Env top, Env base, Env onto) {
   return onto;
 }
 
-bool Reducer::sharesVars(const Term* a, const Term* b, Env env) {
-  const Term* ra = terms_.resolve(a, env);
-  const Term* rb = terms_.resolve(b, env);
-  if (ra->ground || rb->ground) return false;
+bool Reducer::sharesVars(const Goal* a, const Goal* b, Env env) {
+  if (a->ground || b->ground) return false;
   std::vector<int> va, vb;
-  collectVars(ra, va);
-  collectVars(rb, vb);
+  collectVars(terms_, a, env, va);
+  collectVars(terms_, b, env, vb);
   std::sort(va.begin(), va.end());
   std::sort(vb.begin(), vb.end());
   std::vector<int> both;
@@ -104,7 +110,7 @@ void Reducer::counts(PairSpan ps, uint64_t* flat, size_t* factored) {
   *factored = n;
 }
 
-Res Reducer::makeProduct(Res sa, Res sb, const OriginRec* orig, Env env) {
+Res Reducer::makeProduct(Res sa, Res sb, const OriginRec* orig, Env env, const Goal* g) {
   auto* rec = &products_.emplace_back();
   // An n-ary `and` folds left into nested products; a side that is itself one
   // unconditional product under the same environment gives its parts instead,
@@ -138,6 +144,7 @@ Res Reducer::makeProduct(Res sa, Res sb, const OriginRec* orig, Env env) {
   addSide(std::move(sb));
   rec->base = env;
   rec->flatOrigin = orig;
+  rec->goal = g;
   uint64_t set = 0;
   bool anyEnv = false;
   for (const Seq& s : rec->parts) {
@@ -174,6 +181,7 @@ RawPair Reducer::closeProduct(const RawPair& it) {
                      : f;
   closed->pairs = rec.pairs;
   closed->flat = rec.flat;
+  closed->goal = rec.goal;
   for (const Seq& s : rec.parts) {
     Pairs ps = take(conds_, Res{{}, s});
     for (RawPair& p : ps) p = closePair(p);
