@@ -204,7 +204,10 @@ public:
             if (mismatches <= 5) reportMismatch(k, s, in, fields, out[nf] & 1, r);
           }
           guard(k, s, "step", [&] { plant.step(act, text); });
-          samples_.push_back(sample(k, s + 1, plant, r.pair, in, fields, out[nf] & 1));
+          // The pair of the program's tree (for a product, its first part's):
+          // the trace and the picture name pairs of `gapps reduce`.
+          const int chosen = r.chosen.empty() ? -1 : static_cast<int>(r.chosen[0]);
+          samples_.push_back(sample(k, s + 1, plant, chosen, in, fields, out[nf] & 1));
           st = guarded<PlantStatus>(k, s + 1, "status", [&] { return plant.status(); });
         }
         rr.steps = s;

@@ -78,8 +78,9 @@ fi
 corrupt dd_tree "$tmp/dd_log/diff_drive.v" "0,/_d = \(p0_[A-Za-z0-9_]*_cond\)/s//_d = !\1/" &&
   expect_caught dd_tree "$dd" "after the clock edge"
 
-# diff_drive, linear selector: chain node 5 skips pair 6 ("arrived").
-corrupt dd_chain "$tmp/dd_linear/diff_drive.v" "/sel_chain_5 = /,/;/s/: sel_chain_6;/: sel_chain_7;/" &&
+# diff_drive, linear selector: the chain of the product's second part (its
+# speech: "battery low", "arrived", "") skips pair 10 ("arrived").
+corrupt dd_chain "$tmp/dd_linear/diff_drive.v" "/sel_x0_2_chain_0 = /,/;/s/: sel_x0_2_chain_1;/: sel_x0_2_chain_2;/" &&
   expect_caught dd_chain "$dd" "speech=\"arrived\""
 
 # A wrong reset value: only reset cycles mismatch.

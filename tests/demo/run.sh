@@ -24,7 +24,7 @@ fi
 for stage in "reduce:" "check:" "eval:" "emit:" "cosim:" "synth:" "board:" "closed loop:"; do
   grep -q "^== $stage" "$TMP/log" || fail "no stage '$stage'"
 done
-grep -q "^13 condition-action pairs;" "$TMP/log" || fail "reduce: not 13 pairs"
+grep -q "^12 condition-action pairs;" "$TMP/log" || fail "reduce: not 12 pairs (one product of 4 x 3 after 5)"
 grep -q "^complete: 0 dead pairs" "$TMP/log" || fail "check: not complete"
 [ "$(grep -cE 'vectors, 0 mismatches$' "$TMP/log")" = 3 ] || fail "cosim: not three clean runs (linear, log, serial)"
 [ "$(grep -cE '^  (linear|log) +core: [0-9]+ cells, [0-9]+ SB_LUT4, LUT depth [0-9]+; placed: Fmax [0-9.]+ MHz$' "$TMP/log")" = 2 ] \
