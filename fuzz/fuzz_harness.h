@@ -83,8 +83,15 @@ inline int runOne(const uint8_t* data, size_t size) {
       in.push_back(x);
     }
     EvalResult r = ev.run(in);
-    if (r.pair < -1 || r.pair >= static_cast<int>(p.pairs.size())) fail("the evaluator chose no such pair", "");
-    if (r.error != (r.pair < 0)) fail("error is set iff no pair is chosen", "");
+    // pair: the flat index (a factored program's may pass its pair count, or
+    // not fit: -2); chosen: the pairs of the tree, one per part of a product.
+    const uint64_t flat = flatCount(p, p.topBlock());
+    if (r.pair < -2 || (r.pair >= 0 && static_cast<uint64_t>(r.pair) >= flat))
+      fail("the evaluator chose no such pair", "");
+    if (!p.factored() && r.pair == -2) fail("a flat program's pair index did not fit", "");
+    for (uint32_t k : r.chosen)
+      if (k >= p.pairs.size()) fail("the evaluator chose no such pair of the tree", "");
+    if (r.error != (r.pair == -1) || r.error != r.chosen.empty()) fail("error is set iff no pair is chosen", "");
     for (size_t f = 0; f < p.fields().size(); ++f) {
       const TypeSpec& ft = p.fields()[f].type;
       i128 x = r.fields[f];
