@@ -850,7 +850,9 @@ TEST(Property, ChosenActionLeadsToTopGoalAndErrorIsExact) {
   EXPECT_GT(prioDecisions, 0);
   // About 1 in 125 random programs keeps a product (tests/unit/factor_test.cpp
   // has programs made for it): the Release run's 1,000 must have some.
-  if (ran >= 1000) EXPECT_GT(factoredPrograms, 0) << "no random program kept a product: the tree goes unchecked";
+  if (ran >= 1000) {
+    EXPECT_GT(factoredPrograms, 0) << "no random program kept a product: the tree goes unchecked";
+  }
   std::cout << "[property] " << ran << " programs (" << factoredPrograms << " factored), " << evaluations << " evaluations, " << chosenChecked
             << " chosen actions and " << allPairsChecked << " further true pairs checked, " << prioDecisions
             << " prio decisions\n";
