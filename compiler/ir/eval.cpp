@@ -181,9 +181,14 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
     fieldOut_.push_back(std::move(o));
   }
   for (const Product& pd : p.products) productSlot_.push_back(slotOf_[static_cast<size_t>(pd.cond)]);
-  // A factored program is evaluated whole (runTree): its parts are chosen
-  // each on its own, which the pair-by-pair segments do not model.
-  if (p.factored()) lazy_ = false;
+  // A factored program is chosen on its tree (runTree): its parts each on its
+  // own, which the pair-by-pair segments below do not model (they assume
+  // every earlier condition computed). It gets a cone per condition and
+  // action instead, run on demand with a stamp per slot (cones).
+  if (p.factored()) {
+    lazy_ = false;
+    buildCones(stepOf);
+  }
   for (const Pair& pr : p.pairs) {
     condSlot_.push_back(slotOf_[static_cast<size_t>(pr.cond)]);
     for (size_t f = 0; f < nf; ++f)
@@ -268,29 +273,90 @@ void Evaluator::store(int chosen, EvalResult& r) const {
   }
 }
 
-bool Evaluator::chooseBlock(const Block& b, EvalResult& r, uint64_t* flat, bool* overflow) const {
+void Evaluator::buildCones(const std::vector<uint32_t>& stepOf) {
+  const ExprDag& dag = p_.dag;
+  const size_t limit = kLazyLimit * all_.size() + 1024;
+  std::vector<uint32_t> seen(dag.size(), 0);
+  uint32_t stamp = 0;
+  std::vector<NodeId> stack, got;
+  // The steps of the nodes reachable from `roots`, in id (topological) order.
+  auto cone = [&](std::initializer_list<NodeId> roots, const std::vector<NodeId>& more) {
+    ++stamp;
+    got.clear();
+    auto push = [&](NodeId x) {
+      if (x == kNoNode || seen[static_cast<size_t>(x)] == stamp) return;
+      seen[static_cast<size_t>(x)] = stamp;
+      stack.push_back(x);
+    };
+    for (NodeId x : roots) push(x);
+    for (NodeId x : more) push(x);
+    while (!stack.empty()) {
+      NodeId x = stack.back();
+      stack.pop_back();
+      got.push_back(x);
+      for (NodeId a : dag.node(x).args) push(a);
+    }
+    std::sort(got.begin(), got.end());
+    const uint32_t begin = static_cast<uint32_t>(coneSteps_.size());
+    for (NodeId x : got)
+      if (stepOf[static_cast<size_t>(x)] != ~0u) coneSteps_.push_back(stepOf[static_cast<size_t>(x)]);
+    return std::make_pair(begin, static_cast<uint32_t>(coneSteps_.size()));
+  };
+  for (const Pair& pr : p_.pairs) {
+    condCone_.push_back(cone({pr.cond}, {}));
+    actCone_.push_back(cone({}, pr.action));
+  }
+  for (const Product& pd : p_.products) {
+    productCone_.push_back(cone({pd.cond}, {}));
+    std::vector<uint64_t> parts;
+    for (const Block& b : pd.parts) parts.push_back(flatCount(p_, b));
+    partFlat_.push_back(std::move(parts));
+  }
+  if (coneSteps_.size() > limit) {  // cones that share most of their nodes: compute all_ instead
+    coneSteps_ = {};
+    condCone_ = actCone_ = productCone_ = {};
+    return;
+  }
+  coned_ = true;
+  computed_.assign(vals_.size(), 0);
+}
+
+void Evaluator::runCone(std::pair<uint32_t, uint32_t> c, const std::vector<i128>& inputs) {
+  if (!coned_) return;  // all_ computed already
+  for (uint32_t i = c.first; i < c.second; ++i) {
+    const Step& st = all_[coneSteps_[i]];
+    if (computed_[st.dst] == epoch_) continue;
+    computed_[st.dst] = epoch_;
+    exec(&st, &st + 1, vals_.data(), inputs.data(), argSlots_.data(), slow_.data(), operands_);
+  }
+}
+
+bool Evaluator::chooseBlock(const Block& b, EvalResult& r, uint64_t* flat, bool* overflow,
+                            const std::vector<i128>& inputs) {
   uint64_t before = 0;  // flat pairs of the items before the chosen one
   for (const Item& it : b.items) {
     if (it.kind == Item::PairItem) {
+      if (coned_) runCone(condCone_[it.index], inputs);
       if (vals_[condSlot_[it.index]]) {
         r.chosen.push_back(it.index);
         *flat = before;
         return true;
       }
-    } else if (vals_[productSlot_[it.index]]) {
+    } else if ((coned_ ? runCone(productCone_[it.index], inputs) : void()), vals_[productSlot_[it.index]]) {
       // The first true pair of a product is each part's first true pair
       // (LANGUAGE.md, "Independent conjunctions"); its flat index is theirs
       // in mixed radix, the first part outermost.
       const size_t mark = r.chosen.size();
       uint64_t idx = 0;
       bool all = true;
-      for (const Block& part : p_.products[it.index].parts) {
+      const auto& parts = p_.products[it.index].parts;
+      for (size_t m = 0; m < parts.size(); ++m) {
         uint64_t k = 0;
-        if (!chooseBlock(part, r, &k, overflow)) {
+        if (!chooseBlock(parts[m], r, &k, overflow, inputs)) {
           all = false;
           break;
         }
-        const unsigned __int128 w = static_cast<unsigned __int128>(idx) * flatCount(p_, part) + k;
+        const unsigned __int128 w = static_cast<unsigned __int128>(idx) * partFlat_[it.index][m] + k;
         if (w >= (uint64_t{1} << 63)) *overflow = true;
         idx = static_cast<uint64_t>(w);
       }
@@ -302,21 +368,36 @@ bool Evaluator::chooseBlock(const Block& b, EvalResult& r, uint64_t* flat, bool*
       }
       r.chosen.resize(mark);
     }
-    const uint64_t n = flatCount(p_, it);
+    uint64_t n = 1;
+    if (it.kind == Item::ProductItem) {
+      unsigned __int128 w = 1;
+      for (uint64_t f : partFlat_[it.index]) w = std::min<unsigned __int128>(w * f, UINT64_MAX);
+      n = static_cast<uint64_t>(w);
+    }
     if (n >= (uint64_t{1} << 63) - before) *overflow = true;
     before += n;
   }
   return false;
 }
 
-void Evaluator::runTree(const std::vector<i128>& inputs, EvalResult& r) {
-  execAll(inputs, all_);
+void Evaluator::runTree(const std::vector<i128>& inputs, EvalResult& r, bool all) {
+  if (all || !coned_) execAll(inputs, all_);
+  const bool lazy = coned_ && !all;
+  if (lazy && ++epoch_ == 0) {  // the stamps wrapped: start again
+    std::fill(computed_.begin(), computed_.end(), 0);
+    epoch_ = 1;
+  }
   const size_t nf = fieldOut_.size();
   r.fields.resize(nf);
   r.chosen.clear();
   uint64_t flat = 0;
   bool overflow = false;
-  r.error = !chooseBlock(p_.top, r, &flat, &overflow);
+  const bool saved = coned_;
+  coned_ = lazy;  // with all_ computed, choose without the cones
+  r.error = !chooseBlock(p_.top, r, &flat, &overflow, inputs);
+  if (lazy)
+    for (uint32_t k : r.chosen) runCone(actCone_[k], inputs);
+  coned_ = saved;
   r.pair = r.error ? -1 : overflow ? -2 : static_cast<int64_t>(flat);
   // Field by field: the first chosen pair (in part order) that sets it.
   for (size_t f = 0; f < nf; ++f) {
@@ -340,7 +421,7 @@ void Evaluator::runTree(const std::vector<i128>& inputs, EvalResult& r) {
 
 void Evaluator::run(const std::vector<i128>& inputs, EvalResult& r) {
   if (p_.factored()) {
-    runTree(inputs, r);
+    runTree(inputs, r, false);
     return;
   }
   if (!lazy_) {
@@ -375,7 +456,7 @@ EvalResult Evaluator::run(const std::vector<i128>& inputs) {
 EvalResult Evaluator::runAll(const std::vector<i128>& inputs) {
   if (p_.factored()) {
     EvalResult r;
-    runTree(inputs, r);
+    runTree(inputs, r, true);
     return r;
   }
   execAll(inputs, all_);

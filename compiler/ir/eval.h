@@ -108,8 +108,25 @@ private:
   // the first true item of `b`, a product's parts chosen each on its own.
   // Appends the chosen pairs to r.chosen, returns false if none; *flat is the
   // chosen combination's index in b's flat list.
-  bool chooseBlock(const Block& b, EvalResult& r, uint64_t* flat, bool* overflow) const;
-  void runTree(const std::vector<i128>& inputs, EvalResult& r);
+  bool chooseBlock(const Block& b, EvalResult& r, uint64_t* flat, bool* overflow, const std::vector<i128>& inputs);
+  // all: every needed node (runAll); else only the cones of the conditions
+  // tested and the chosen actions.
+  void runTree(const std::vector<i128>& inputs, EvalResult& r, bool all);
+  // The cones of a factored program: per pair its condition's and its
+  // action's steps, per product its condition's, each complete (in all_'s
+  // order), run on demand; a step already computed for this vector (its slot
+  // stamped with epoch_) is skipped. O(the nodes the result needs) a vector,
+  // as the pair-by-pair segments are for a flat program. Memory: one index per
+  // cone step; past kLazyLimit x all_ steps (cones sharing most nodes) they are
+  // dropped and all_ is computed instead.
+  void buildCones(const std::vector<uint32_t>& stepOf);
+  void runCone(std::pair<uint32_t, uint32_t> c, const std::vector<i128>& inputs);
+  bool coned_ = false;
+  uint32_t epoch_ = 0;
+  std::vector<uint32_t> computed_;  // per slot: the epoch it was computed in
+  std::vector<uint32_t> coneSteps_;  // indices into all_
+  std::vector<std::pair<uint32_t, uint32_t>> condCone_, actCone_, productCone_;  // ranges of coneSteps_
+  std::vector<std::vector<uint64_t>> partFlat_;  // per product, per part: its flat pairs (saturating)
 
   const Program& p_;
   std::vector<uint32_t> productSlot_;  // per product: its condition's slot
