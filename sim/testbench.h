@@ -29,6 +29,7 @@ struct TestbenchOptions {
   uint64_t resetEvery = 250;  // 0: only the two reset rows at the start
   std::string toolVersion;
   std::string selector;       // of the design written beside it, for the header comment
+  bool noFactor = false;      // the design was reduced with --no-factor (the header comment)
 };
 
 struct Testbench {

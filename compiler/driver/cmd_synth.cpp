@@ -116,6 +116,7 @@ int runSynth(const SynthCmdOptions& o) {
     rep.command += fmt::format(" --device {} --package {}", opts.device, opts.package);
   }
   if (o.optimize) rep.command += " -O";
+  if (o.common.noFactor) rep.command += " --no-factor";
   rep.pairsBeforeOptimize = reducedPairs;
   rep.options = opts;
   rep.workDir = work;

@@ -76,6 +76,7 @@ int runTestbench(const TestbenchCmdOptions& o) {
   to.resetEvery = o.resetEvery;
   to.toolVersion = kVersion;
   to.selector = o.selector;
+  to.noFactor = o.common.noFactor;
   sim::Testbench tb = sim::generateTestbench(c.design(), names, to);
   std::string dir = o.outDir.empty() ? "." : o.outDir;
   std::string err = writeFilesAtomically({{dir + "/" + r.moduleName + ".v", r.verilog},

@@ -8,6 +8,7 @@ namespace gapps {
 CompiledProgram compileProgram(const std::string& path, const PipelineOptions& o) {
   CompiledProgram c;
   c.compilation = compileFile(path, o.compile);
+  c.factored = o.compile.reduce.factor;
   if (o.optimize && c.ok()) c.optimized = optimizeProgram(c.reduced(), o.optimizeWith, &c.optimizeReport);
   return c;
 }
@@ -17,6 +18,7 @@ EmitResult lowerCircuit(const CompiledProgram& c, SelectorKind k, const std::str
   eo.selector = k;
   eo.toolVersion = toolVersion;
   eo.optimized = c.isOptimized();
+  eo.noFactor = !c.factored;
   return emitVerilog(c.design(), c.sources(), eo);
 }
 

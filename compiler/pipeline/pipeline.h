@@ -29,6 +29,7 @@ struct CompiledProgram {
   std::unique_ptr<Compilation> compilation;  // the reduced program and what it points into
   std::optional<Program> optimized;          // with -O: the design
   OptimizeReport optimizeReport;             // with -O: what it dropped
+  bool factored = true;                      // reduced with products kept (not --no-factor)
 
   bool ok() const { return compilation && compilation->ok(); }
   const Program& reduced() const { return *compilation->program; }

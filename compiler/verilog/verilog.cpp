@@ -67,10 +67,11 @@ std::string manifestJson(const Program& p, const SourceManager& sm, const EmitOp
 
 const char* selectorName(SelectorKind k) { return k == SelectorKind::Linear ? "linear" : "log"; }
 
-// The command-line options that decide an emitted file (selector and -O); the
+// The command-line options that decide an emitted file (selector, -O, --no-factor); the
 // rest (limits, --strict, the output folder) change nothing in it.
 std::string emitOptionsText(const EmitOptions& o) {
-  return fmt::format("--selector {}{}", selectorName(o.selector), o.optimized ? " -O" : "");
+  return fmt::format("--selector {}{}{}", selectorName(o.selector), o.optimized ? " -O" : "",
+                     o.noFactor ? " --no-factor" : "");
 }
 
 int fieldPortWidth(const Program& p, size_t f) {

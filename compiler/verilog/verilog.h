@@ -36,6 +36,7 @@ struct EmitOptions {
   SelectorKind selector = SelectorKind::Log;
   std::string toolVersion;  // written into the header comment and the manifest
   bool optimized = false;   // the program is -O's: said in the header's command line and the manifest
+  bool noFactor = false;    // reduced with --no-factor: said there too
 };
 
 struct EmitResult {

@@ -27,6 +27,15 @@ cmd=$(sed -n 's|^// Regenerate with: ||p' "$tmp/opt/block_pushing.v")
 ${cmd/gapps/$gapps} -o "$tmp/again" >/dev/null 2>&1 || problem "the recorded command '$cmd' fails"
 cmp -s "$tmp/opt/block_pushing.v" "$tmp/again/block_pushing.v" && cmp -s "$tmp/opt/block_pushing.json" "$tmp/again/block_pushing.json" \
   || problem "the recorded command '$cmd' does not remake the files"
+# --no-factor (the flat program; diff_drive has a product otherwise) is recorded and remakes the file.
+"$gapps" emit rules/diff_drive.gapps --no-factor -o "$tmp/nf" >/dev/null 2>&1 || problem "emit --no-factor failed"
+grep -qx "// Regenerate with: gapps emit rules/diff_drive.gapps --selector log --no-factor" "$tmp/nf/diff_drive.v" \
+  || problem "the --no-factor header does not say so: $(grep Regenerate "$tmp/nf/diff_drive.v")"
+cmd=$(sed -n 's|^// Regenerate with: ||p' "$tmp/nf/diff_drive.v")
+${cmd/gapps/$gapps} -o "$tmp/nf2" >/dev/null 2>&1 || problem "the recorded command '$cmd' fails"
+cmp -s "$tmp/nf/diff_drive.v" "$tmp/nf2/diff_drive.v" || problem "the recorded command '$cmd' does not remake the file"
+"$gapps" emit rules/diff_drive.gapps -o "$tmp/fa" >/dev/null 2>&1
+cmp -s "$tmp/nf/diff_drive.v" "$tmp/fa/diff_drive.v" && problem "--no-factor made the factored file"
 # The test bench records its options too.
 "$gapps" testbench "$src" --vectors 7 --seed 3 -o "$tmp/tb" >/dev/null 2>&1 || problem "testbench failed"
 grep -q "^// Regenerate with: gapps testbench $src --vectors 7 --seed 3" "$tmp/tb/block_pushing_tb.v" \
