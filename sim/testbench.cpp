@@ -21,6 +21,21 @@ namespace gapps::sim {
 
 namespace {
 
+// The most pairs one choice of block b can name: 1 per pair, a product's
+// parts' summed (EvalResult::chosen). O(tree).
+size_t maxChosen(const Program& p, const Block& b) {
+  size_t most = 0;
+  for (const Item& it : b.items) {
+    size_t n = 1;
+    if (it.kind == Item::ProductItem) {
+      n = 0;
+      for (const Block& part : p.products[it.index].parts) n += maxChosen(p, part);
+    }
+    most = std::max(most, n);
+  }
+  return std::max<size_t>(most, 1);
+}
+
 // A Verilog string literal for s (IEEE 1364-2005 3.6: \", \\, \n, \t, \ooo).
 std::string vlogString(const std::string& s) {
   std::string out = "\"";
@@ -99,7 +114,10 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
     fs.push_back(p.fields()[f].type.kind == VType::Int && p.fields()[f].type.isSigned);
   }
   const int pw = bitsFor(np);  // holds pair + 1 in 0..np
-  int inW = 1, outW = 1 + pw;
+  // The chosen pairs a row names: 1 for a flat program; for a factored one the
+  // most a choice can hold, one per part along a product (EvalResult::chosen).
+  const size_t slots = maxChosen(p, p.topBlock());
+  int inW = 1, outW = 1 + pw * static_cast<int>(slots);
   for (int w : iw) inW += w;
   for (int w : fw) outW += w;
   const int rowW = inW + outW;
@@ -126,7 +144,7 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
       for (size_t i = 0; i < ni; ++i) appendBits(bits, rawBits(in[i], iw[i]), iw[i]);
       for (size_t f = 0; f < nf; ++f) appendBits(bits, dflt[f], fw[f]);
       bits += '0';
-      appendBits(bits, 0, pw);
+      for (size_t j = 0; j < slots; ++j) appendBits(bits, 0, pw);
     } else {
       src.next(in);
       EvalResult r = ev.run(in);
@@ -134,9 +152,9 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
       for (size_t i = 0; i < ni; ++i) appendBits(bits, rawBits(in[i], iw[i]), iw[i]);
       for (size_t f = 0; f < nf; ++f) appendBits(bits, rawBits(r.fields[f], fw[f]), fw[f]);
       bits += r.error ? '1' : '0';
-      // The pair chosen (for a product, its first part's): what the circuit's
-      // first true pair condition is compared with in a mismatch report.
-      appendBits(bits, r.chosen.empty() ? 0 : static_cast<uint64_t>(r.chosen[0]) + 1, pw);
+      // The pairs chosen (one per part of a product), each + 1, 0 past them.
+      for (size_t j = 0; j < slots; ++j)
+        appendBits(bits, j < r.chosen.size() ? static_cast<uint64_t>(r.chosen[j]) + 1 : 0, pw);
       ++done;
     }
     hex += toHex(bits) + "\n";
@@ -144,8 +162,8 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
   t.rows = done + resets;
   t.hex = fmt::format("// {}: golden vectors for {}, computed by gapps {}'s reference evaluator.\n",
                       t.vectorFile, t.tbFile, o.toolVersion) +
-          fmt::format("// {} rows of {} bits: {{rst, inputs, expected fields, error, pair + 1}}; {}.\n", t.rows,
-                      rowW, src.describe()) +
+          fmt::format("// {} rows of {} bits: {{rst, inputs, expected fields, error, pair + 1{}}}; {}.\n", t.rows,
+                      rowW, slots == 1 ? "" : fmt::format(" per part, {} of them", slots), src.describe()) +
           hex;
 
   // ---- the bench ----------------------------------------------------------------------
@@ -197,7 +215,11 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
   s += fmt::format("    reg {};\n", rowRst);
   for (size_t f = 0; f < nf; ++f) s += fmt::format("    reg {}{}, {};\n", decl(fw[f], fs[f]), expF[f], heldF[f]);
   s += fmt::format("    reg {}, {};\n", expErr, heldErr);
-  s += fmt::format("    reg [{}:0] {};  // pair + 1; 0: no pair applies\n\n", pw - 1, expPair);
+  if (slots == 1)
+    s += fmt::format("    reg [{}:0] {};  // pair + 1; 0: no pair applies\n\n", pw - 1, expPair);
+  else
+    s += fmt::format("    reg [{}:0] {};  // {} x (pair + 1): the pair of each part chosen, 0 past them\n\n",
+                     pw * static_cast<int>(slots) - 1, expPair, slots);
 
   s += fmt::format("    {} {} (\n        .clk(clk),\n        .rst(rst)", names.module, dut);
   for (size_t i = 0; i < ni; ++i) s += fmt::format(",\n        .{}({})", names.inputs[i], names.inputs[i]);
@@ -296,7 +318,17 @@ Testbench generateTestbench(const Program& p, const VerilogNames& names, const T
       "                if ({0} == 0) $display(\"            %0s\", {1} ? \"the defaults, in reset\" : "
       "\"no pair applies: error\");\n"
       "                else $display(\"            pair %0d\", {0} - 1);\n",
-      expPair, rowRst);
+      slots == 1 ? expPair : fmt::format("{}[{}:{}]", expPair, pw * static_cast<int>(slots) - 1,
+                                          pw * static_cast<int>(slots - 1)),
+      rowRst);
+  if (slots > 1) {
+    // The other parts' pairs of a product, as `gapps reduce` numbers them.
+    for (size_t j = 1; j < slots; ++j) {
+      const int hi = pw * static_cast<int>(slots - j) - 1, lo = hi - pw + 1;
+      after += fmt::format("                if ({0}[{1}:{2}] != 0) $display(\"            and pair %0d\", {0}[{1}:{2}] - 1);\n",
+                           expPair, hi, lo);
+    }
+  }
   after += outputsLine("actual   ", names.fields, "error");
   if (np > 0) {
     after += "`ifndef GAPPS_TB_NO_PROBE\n";

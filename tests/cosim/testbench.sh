@@ -52,4 +52,23 @@ else
     head -20 "$dir/run.log" >&2
   fi
 fi
+
+# A factored design (diff_drive's product of driving and speech): with the
+# product's speech wire stuck at the default, the report names the pair chosen
+# in each part.
+dir="$tmp/diff_drive-linear"
+v="$dir/diff_drive.v"
+sed -i -E "s/^(    wire \[2:0\] sel_x0_speech = ).*;(.*)\$/\13'd0;\2/" "$v"
+if ! grep -q "sel_x0_speech = 3'd0;" "$v"; then
+  fail "cannot find the product's speech wire in $v"
+else
+  run_tb "$dir" diff_drive || true
+  if ! grep -qx "FAIL" "$dir/run.log"; then
+    fail "the test bench passed a corrupted factored design"
+    tail -20 "$dir/run.log" >&2
+  elif ! grep -qE "^ +pair [0-9]+$" "$dir/run.log" || ! grep -qE "^ +and pair [0-9]+$" "$dir/run.log"; then
+    fail "the test bench's report does not name each part's pair"
+    head -20 "$dir/run.log" >&2
+  fi
+fi
 finish
