@@ -263,14 +263,17 @@ void Evaluator::store(int chosen, EvalResult& r) const {
       r.fields[f] = o.dflt;
       continue;
     }
-    i128 v = vals_[act[f]];
-    if (o.kind == VType::Int)
-      v = wrapTo(v, o.width, o.isSigned);
-    else if (o.kind == VType::Str)
-      v = v >= 0 && static_cast<size_t>(v) < o.strIndex.size() ? o.strIndex[static_cast<size_t>(v)]
-                                                                : p_.stringIndex(f, p_.dag.stringOf(v));
-    r.fields[f] = v;
+    r.fields[f] = stored(f, vals_[act[f]]);
   }
+}
+
+i128 Evaluator::stored(size_t f, i128 v) const {
+  const FieldOut& o = fieldOut_[f];
+  if (o.kind == VType::Int) return wrapTo(v, o.width, o.isSigned);
+  if (o.kind == VType::Str)
+    return v >= 0 && static_cast<size_t>(v) < o.strIndex.size() ? o.strIndex[static_cast<size_t>(v)]
+                                                                 : p_.stringIndex(f, p_.dag.stringOf(v));
+  return v;
 }
 
 void Evaluator::buildCones(const std::vector<uint32_t>& stepOf) {
@@ -409,13 +412,7 @@ void Evaluator::runTree(const std::vector<i128>& inputs, EvalResult& r, bool all
       r.fields[f] = o.dflt;
       continue;
     }
-    i128 v = vals_[slot];
-    if (o.kind == VType::Int)
-      v = wrapTo(v, o.width, o.isSigned);
-    else if (o.kind == VType::Str)
-      v = v >= 0 && static_cast<size_t>(v) < o.strIndex.size() ? o.strIndex[static_cast<size_t>(v)]
-                                                                : p_.stringIndex(f, p_.dag.stringOf(v));
-    r.fields[f] = v;
+    r.fields[f] = stored(f, vals_[slot]);
   }
 }
 

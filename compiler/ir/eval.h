@@ -104,6 +104,9 @@ private:
   // The result once the conditions of pairs 0..k are computed (and the
   // action of pair `chosen`, if not -1).
   void store(int chosen, EvalResult& r) const;
+  // A field's value v as an action stores it: wrapped into its type, or a
+  // string's index in the field's table.
+  i128 stored(size_t f, i128 v) const;
   // A factored program (Program::factored): every needed node computed, then
   // the first true item of `b`, a product's parts chosen each on its own.
   // Appends the chosen pairs to r.chosen, returns false if none; *flat is the

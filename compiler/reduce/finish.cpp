@@ -225,15 +225,16 @@ void Reducer::finishPair(const RawPair& p, NodeId c) {
     out.action.push_back(a);
   }
   if (!ok || prog_->dag.isFalse(c)) return;
-  const OriginRec* o = p.origin;
-  if (o->goal) {
-    const auto& [text, head] = originText(terms_.resolve(o->goal, p.env));
-    out.origin = {text, o->ruleLoc, o->formLoc, head};
-  } else {
-    out.origin = {"top-goal", o->ruleLoc, o->formLoc, "top"};
-  }
+  out.origin = originOf(p);
   block_->items.push_back({Item::PairItem, static_cast<uint32_t>(prog_->pairs.size())});
   prog_->pairs.push_back(std::move(out));
+}
+
+Origin Reducer::originOf(const RawPair& p) {
+  const OriginRec* o = p.origin;
+  if (!o->goal) return {"top-goal", o->ruleLoc, o->formLoc, "top"};
+  const auto& [text, head] = originText(terms_.resolve(o->goal, p.env));
+  return {text, o->ruleLoc, o->formLoc, head};
 }
 
 void Reducer::finishProduct(const RawPair& it, NodeId c) {
@@ -243,13 +244,8 @@ void Reducer::finishProduct(const RawPair& it, NodeId c) {
   prog_->products.emplace_back();  // its place, before the products in its parts
   Product pd;
   pd.cond = c;
+  pd.origin = originOf(it);
   const OriginRec* o = it.origin;
-  if (o->goal) {
-    const auto& [text, head] = originText(terms_.resolve(o->goal, it.env));
-    pd.origin = {text, o->ruleLoc, o->formLoc, head};
-  } else {
-    pd.origin = {"top-goal", o->ruleLoc, o->formLoc, "top"};
-  }
   Block* outer = block_;
   bool ok = true;
   for (const Seq& s : o->product->parts) {
