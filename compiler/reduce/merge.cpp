@@ -54,10 +54,11 @@ Res Reducer::evalAnd(const Goal* g, Env env) {
     size_t na, nb;
     counts(view(conds_, sa), &fa, &na);
     counts(view(conds_, sb), &fb, &nb);
-    const bool smaller = static_cast<unsigned __int128>(fa) * fb > na + nb;
-    if (smaller && independent(view(conds_, sa), view(conds_, sb))) {
+    const unsigned __int128 flat = static_cast<unsigned __int128>(fa) * fb;
+    if (flat > na + nb && independent(view(conds_, sa), view(conds_, sb))) {
       checkSize(na + nb, g);
-      return makeProduct(std::move(sa), std::move(sb), orig, env, g);
+      return makeProduct(std::move(sa), std::move(sb), flat >= UINT64_MAX ? UINT64_MAX : static_cast<uint64_t>(flat),
+                         na + nb, orig, env, g);
     }
     // Coupled by a field, or no smaller: the cross product of the expanded
     // sides, each pair with both sides' bindings (B's made on top of env,

@@ -110,48 +110,33 @@ void Reducer::counts(PairSpan ps, uint64_t* flat, size_t* factored) {
   *factored = n;
 }
 
-Res Reducer::makeProduct(Res sa, Res sb, const OriginRec* orig, Env env, const Goal* g) {
+Res Reducer::makeProduct(Res sa, Res sb, uint64_t flat, size_t pairs, const OriginRec* orig, Env env,
+                         const Goal* g) {
   auto* rec = &products_.emplace_back();
+  rec->flat = flat;
+  rec->pairs = pairs;
+  rec->base = env;
+  rec->flatOrigin = orig;
+  rec->goal = g;
+  uint64_t set = 0;  // an item's set bits are those of everything below it
   // An n-ary `and` folds left into nested products; a side that is itself one
   // unconditional product under the same environment gives its parts instead,
   // so that (and A B C) is one product of three (the merge, the leftmost
   // value, is associative).
   auto addSide = [&](Res r) {
-    if (r.size() == 1) {
-      const PairSpan one = view(conds_, r);
-      const RawPair& p = *one.begin();
+    const PairSpan ps = view(conds_, r);
+    for (const RawPair& p : ps) set |= p.set;
+    if (ps.n == 1) {
+      const RawPair& p = *ps.begin();
       if (isProduct(p) && p.cond == trueNode_ && p.env == env && p.origin->product->base == env) {
         for (const Seq& s : p.origin->product->parts) rec->parts.push_back(s);
-        rec->pairs += p.origin->product->pairs;
         return;
       }
     }
-    uint64_t f;
-    size_t n;
-    counts(view(conds_, r), &f, &n);
-    rec->pairs += n;
     rec->parts.push_back(std::move(r).toSeq());
   };
-  auto flatOf = [this](Res& r) {
-    uint64_t f;
-    size_t n;
-    counts(view(conds_, r), &f, &n);
-    return f;
-  };
-  const unsigned __int128 flat = static_cast<unsigned __int128>(flatOf(sa)) * flatOf(sb);
-  rec->flat = flat >= UINT64_MAX ? UINT64_MAX : static_cast<uint64_t>(flat);
   addSide(std::move(sa));
   addSide(std::move(sb));
-  rec->base = env;
-  rec->flatOrigin = orig;
-  rec->goal = g;
-  uint64_t set = 0;
-  bool anyEnv = false;
-  for (const Seq& s : rec->parts) {
-    anyEnv = anyEnv || s->anyEnv;
-    Res r{{}, s};
-    for (const RawPair& p : view(conds_, r)) set |= p.set;
-  }
   const OriginRec* o = origins_.make(OriginRec{orig->goal, orig->ruleLoc, orig->formLoc, rec});
   // The item's environment is the one its parts' pairs extend: what a later
   // cross product evaluates its other side under (the parts' own bindings

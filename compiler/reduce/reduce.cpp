@@ -13,6 +13,9 @@
 //                              match (A, B) or (B, A), if any; else
 //                              [ (c' ∧ c'' ∧ mergeable(a', a''), merge(a', a''))
 //                                | (c', a') <- eval A, (c'', a'') <- eval B under c''s bindings ]
+//                              kept as the product of eval A and eval B where they are
+//                              independent (LANGUAGE.md, "Independent conjunctions"):
+//                              product.cpp; the flat list above stays its meaning
 //   eval (not G)             = eval (negate G): De Morgan, (not (if c A B)) = (if c ¬A ¬B),
 //                              ¬ach P = maint ¬P, ¬maint P = ach ¬P, ¬¬P = P, ¬do = []
 //   eval (if c A B)          = [(c ∧ ci, ai) | ..eval A] ++ [(¬c ∧ ci, ai) | ..eval B]

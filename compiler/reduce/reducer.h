@@ -172,7 +172,8 @@ private:
   // constant true, and no merge function): the product may stay a product.
   bool independent(PairSpan a, PairSpan b);
   bool sameValue(PairSpan ps, size_t f, NodeId* val);
-  Res makeProduct(Res sa, Res sb, const OriginRec* orig, Env env, const Goal* g);
+  // The product of sa and sb (flat: its expansion's pairs, pairs: its own).
+  Res makeProduct(Res sa, Res sb, uint64_t flat, size_t pairs, const OriginRec* orig, Env env, const Goal* g);
   // The pairs of ps's expansion (saturating) and its factored pairs.
   void counts(PairSpan ps, uint64_t* flat, size_t* factored);
   // The bindings of `top` made after `base` bound again on top of `onto`, in order.

@@ -221,43 +221,23 @@ void carry(const Program& p, const Block& b, const std::vector<char>& out, std::
       per[it.index] = out;
       continue;
     }
-    for (const Block& part : p.products[it.index].parts) {
-      std::vector<char> m(out.size(), 0);
-      for (const Item& k : part.items) setBelow(p, k, m);
-      carry(p, part, m, per);
-    }
+    for (const Block& part : p.products[it.index].parts) carry(p, part, fieldsSetIn(p, part), per);
   }
 }
 
 }  // namespace
+
+std::vector<char> fieldsSetIn(const Program& p, const Block& b) {
+  std::vector<char> m(p.fields().size(), 0);
+  for (const Item& it : b.items) setBelow(p, it, m);
+  return m;
+}
 
 std::vector<std::vector<char>> carriedFields(const Program& p) {
   const std::vector<char> all(p.fields().size(), 1);
   std::vector<std::vector<char>> per(p.pairs.size(), all);
   if (p.factored()) carry(p, p.top, all, per);
   return per;
-}
-
-std::vector<char> ModuleWriter::maySet(const Item& it) const {
-  std::vector<char> m(fields().size(), 0);
-  if (it.kind == Item::PairItem) {
-    for (size_t f = 0; f < m.size(); ++f) m[f] = p_.pairs[it.index].action[f] != kNoNode;
-    return m;
-  }
-  for (const Block& b : p_.products[it.index].parts) {
-    std::vector<char> k = maySet(b);
-    for (size_t f = 0; f < m.size(); ++f) m[f] = m[f] || k[f];
-  }
-  return m;
-}
-
-std::vector<char> ModuleWriter::maySet(const Block& b) const {
-  std::vector<char> m(fields().size(), 0);
-  for (const Item& it : b.items) {
-    std::vector<char> k = maySet(it);
-    for (size_t f = 0; f < m.size(); ++f) m[f] = m[f] || k[f];
-  }
-  return m;
 }
 
 std::string ModuleWriter::treeSelectors() {
@@ -326,7 +306,7 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
     const std::string q = fmt::format("{}x{}_", names_.sel, it.index);
     const size_t np = pd.parts.size();
     std::vector<std::vector<char>> sets;
-    for (const Block& part : pd.parts) sets.push_back(maySet(part));
+    for (const Block& part : pd.parts) sets.push_back(fieldsSetIn(p_, part));
     std::vector<std::vector<size_t>> partOut(np), partNeed(np);
     for (size_t m = 0; m < np; ++m)
       for (size_t f = 0; f < nf; ++f) {

@@ -17,6 +17,9 @@ namespace gapps::vlog {
 // exists for them): every field in a flat program and at the top of the tree;
 // in a product's part, the fields some pair of that part may set.
 std::vector<std::vector<char>> carriedFields(const Program& p);
+// Per field: some pair of block b (at any depth of its products) sets it.
+// O(pairs below b x fields).
+std::vector<char> fieldsSetIn(const Program& p, const Block& b);
 
 class ModuleWriter {
 public:
@@ -50,9 +53,6 @@ private:
   // field of `need`.
   std::string blockSelector(const Block& b, const std::string& prefix, const std::vector<size_t>& out,
                             const std::vector<size_t>& need);
-  // The fields some pair below item `it` sets.
-  std::vector<char> maySet(const Item& it) const;
-  std::vector<char> maySet(const Block& b) const;
 
   const Program& p_;
   const ExprDag& dag_;

@@ -133,7 +133,7 @@ std::string SelectorWriter::partText(bool chain, const std::string& vec) const {
     SelectorWriter w(head);
     w.lastData_ = spec_.data[n - 1];
     s += w.treeNode(0, n - 1, n - 1, vec);
-    s += fmt::format("    wire {}{} = {};\n", vec, sel("out"), nodeDOf(w, 0, n - 1, n - 1));
+    s += fmt::format("    wire {}{} = {};\n", vec, sel("out"), w.nodeD(0, n - 1, n - 1));
     // The tree's spine ORs the pairs before the last: one OR more for it.
     s += fmt::format("    wire {} = {} | {};\n", sel("any"), w.nodeV(0, n - 2), spec_.conds[n - 1]);
     return s;

@@ -38,7 +38,6 @@ private:
   std::string nodeD(size_t a, size_t b, size_t n) const;
   std::string sel(const std::string& rest) const { return spec_.prefix + rest; }
   std::string partText(bool chain, const std::string& vec) const;
-  static std::string nodeDOf(const SelectorWriter& w, size_t a, size_t b, size_t n) { return w.nodeD(a, b, n); }
 
   SelectorSpec spec_;
   std::string lastData_;  // partText: the data of the leaf in the defaults' place

@@ -45,6 +45,9 @@
 // (hdl/gapps_sel_log.v is the balanced tree over the pairs, then a mux with the
 // defaults): one level shallower where N + 1 is a power of two, and no more
 // iCE40 LUTs than the chain at any N measured.
+// A factored program (Program::factored) has a selector per block of its tree:
+// a product's parts side by side, each over the fields it sets, merged by set
+// bits (module_writer.cpp, treeSelectors; a part's selector has no defaults).
 // Files: lowering.cpp (demand analysis and expression texts), selector.cpp (the
 // selector), module_writer.cpp (the modules and the header), manifest.cpp (the
 // JSON manifest), verilog_names.cpp (every name), text.cpp (literals).
