@@ -18,6 +18,7 @@
 #include "eda/equiv.h"
 #include "ir/eval.h"
 #include "ir/flatten.h"
+#include "test_util.h"
 #include "gen.h"
 #include "analysis/optimize.h"
 #include "support/output.h"
@@ -25,6 +26,10 @@
 #include "verilog/verilog.h"
 
 using namespace gapps;
+using gapps::testing::expectChosenLive;
+using gapps::testing::expectSameChoices;
+using gapps::testing::randomInputs;
+using gapps::testing::randomValue;
 
 namespace {
 
@@ -44,26 +49,6 @@ std::vector<std::string> allPrograms() {
       if (e.path().extension() == ".gapps" && e.path().stem() != "hard")
         v.push_back(std::string(dir) + "/" + e.path().filename().string());
   std::sort(v.begin(), v.end());
-  return v;
-}
-
-// A value of a type: an extreme (min, max, 0, ±1) one time in three, else uniform.
-i128 randomValue(const ValueType& t, std::mt19937_64& rng) {
-  if (t.kind == VType::Bool) return static_cast<i128>(rng() & 1);
-  const i128 lo = t.lo, hi = t.hi;
-  if (rng() % 3 == 0) {
-    i128 pick[] = {lo, hi, 0, 1, -1, lo + 1, hi - 1};
-    i128 v = pick[rng() % 7];
-    if (v >= lo && v <= hi) return v;
-  }
-  unsigned __int128 span = static_cast<unsigned __int128>(hi - lo) + 1;
-  unsigned __int128 r = (static_cast<unsigned __int128>(rng()) << 64) | rng();
-  return lo + static_cast<i128>(span == 0 ? r : r % span);
-}
-
-std::vector<i128> randomInputs(const Program& p, std::mt19937_64& rng) {
-  std::vector<i128> v;
-  for (const InputDecl& in : p.inputs()) v.push_back(randomValue(in.type.valueType(), rng));
   return v;
 }
 
@@ -313,13 +298,7 @@ TEST(Check, VerdictsAgreeWithTheEvaluatorOnEveryProgram) {
     if (r.complete == Verdict::Fails) {
       EXPECT_TRUE(ev.run(r.counterexample).error);
     }
-    for (int i = 0; i < 3000; ++i) {
-      EvalResult er = ev.run(randomInputs(p, rng));
-      if (r.complete == Verdict::Holds) {
-        ASSERT_FALSE(er.error);
-      }
-      for (uint32_t k : er.chosen) ASSERT_EQ(r.pairs[k].status, PairStatus::Live) << k;
-    }
+    expectChosenLive(p, r, ev, rng, 3000);
   }
 }
 

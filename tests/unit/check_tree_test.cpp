@@ -20,6 +20,10 @@
 #include "test_util.h"
 
 using namespace gapps;
+using gapps::testing::expectChosenLive;
+using gapps::testing::expectSameChoices;
+using gapps::testing::randomInputs;
+using gapps::testing::randomValue;
 
 namespace {
 
@@ -96,16 +100,6 @@ size_t findPair(const Program& p, const std::string& cond, const std::string& a)
   return 0;
 }
 
-std::vector<i128> randomInputs(const Program& p, std::mt19937_64& rng) {
-  std::vector<i128> v;
-  for (const InputDecl& in : p.inputs()) {
-    const ValueType t = in.type.valueType();
-    v.push_back(t.kind == VType::Bool ? static_cast<i128>(rng() & 1)
-                                      : t.lo + static_cast<i128>(rng() % static_cast<uint64_t>(t.hi - t.lo + 1)));
-  }
-  return v;
-}
-
 // The verdicts of check on p, against the evaluator on random vectors.
 void expectVerdictsHold(const Program& p, const CheckResult& r, std::mt19937_64& rng) {
   EXPECT_TRUE(r.internalErrors.empty()) << (r.internalErrors.empty() ? "" : r.internalErrors[0]);
@@ -115,13 +109,7 @@ void expectVerdictsHold(const Program& p, const CheckResult& r, std::mt19937_64&
     if (r.pairs[k].status == PairStatus::Live) {
       EXPECT_TRUE(chooses(ev.run(r.pairs[k].witness), k)) << k;
     }
-  for (int i = 0; i < 2000; ++i) {
-    EvalResult er = ev.run(randomInputs(p, rng));
-    if (r.complete == Verdict::Holds) {
-      ASSERT_FALSE(er.error);
-    }
-    for (uint32_t k : er.chosen) ASSERT_EQ(r.pairs[k].status, PairStatus::Live) << k;
-  }
+  expectChosenLive(p, r, ev, rng, 2000);
 }
 
 TEST(CheckTree, TheProgramsAreFactored) {
@@ -291,15 +279,7 @@ TEST(OptimizeTree, FactoredProgramsKeepTheirOutputs) {
     CheckResult r = checkProgram(p, {}), rq = checkProgram(q, {});
     EXPECT_EQ(rq.deadCount() + rep.droppedPairs.size(), r.deadCount());
     EXPECT_EQ(rq.complete, r.complete);
-    Evaluator ea(p), eb(q);
-    for (int i = 0; i < 3000; ++i) {
-      std::vector<i128> in = randomInputs(p, rng);
-      EvalResult ra = ea.run(in), rb = eb.run(in);
-      ASSERT_EQ(ra.error, rb.error);
-      ASSERT_EQ(ra.fields, rb.fields);
-      ASSERT_EQ(ra.chosen.size(), rb.chosen.size());
-      for (size_t j = 0; j < ra.chosen.size(); ++j) ASSERT_EQ(rep.newIndex[ra.chosen[j]], static_cast<int>(rb.chosen[j]));
-    }
+    expectSameChoices(p, q, rep.newIndex, rng, 3000);
   }
 }
 
@@ -471,15 +451,7 @@ TEST(CheckTree, RandomFactoredProgramsAgreeWithTheFlatProgram) {
                   r.pairs[k].status == PairStatus::Live)
             << k;
       }
-    Evaluator ea(p), eb(q);
-    for (int i = 0; i < 500; ++i) {
-      std::vector<i128> in = randomInputs(p, rng);
-      EvalResult ra = ea.run(in), rb = eb.run(in);
-      ASSERT_EQ(ra.error, rb.error);
-      ASSERT_EQ(ra.fields, rb.fields);
-      ASSERT_EQ(ra.chosen.size(), rb.chosen.size());
-      for (size_t j = 0; j < ra.chosen.size(); ++j) ASSERT_EQ(rep.newIndex[ra.chosen[j]], static_cast<int>(rb.chosen[j]));
-    }
+    expectSameChoices(p, q, rep.newIndex, rng, 500);
   }
   // Not vacuous: factored programs, nested products, gaps, dead pairs.
   EXPECT_GT(factored, 20);

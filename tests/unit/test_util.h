@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
 #include <string>
 #include <vector>
 
+#include "analysis/check.h"
 #include "pipeline/compile.h"
 #include "ir/eval.h"
 
@@ -14,6 +16,53 @@ namespace gapps::testing {
 
 inline std::unique_ptr<Compilation> compile(const std::string& text, CompileOptions o = {}) {
   return compileText("test.gapps", text, o);
+}
+
+// A value of a type: an extreme (min, max, 0, ±1) one time in three, else uniform.
+inline i128 randomValue(const ValueType& t, std::mt19937_64& rng) {
+  if (t.kind == VType::Bool) return static_cast<i128>(rng() & 1);
+  const i128 lo = t.lo, hi = t.hi;
+  if (rng() % 3 == 0) {
+    i128 pick[] = {lo, hi, 0, 1, -1, lo + 1, hi - 1};
+    i128 v = pick[rng() % 7];
+    if (v >= lo && v <= hi) return v;
+  }
+  unsigned __int128 span = static_cast<unsigned __int128>(hi - lo) + 1;
+  unsigned __int128 r = (static_cast<unsigned __int128>(rng()) << 64) | rng();
+  return lo + static_cast<i128>(span == 0 ? r : r % span);
+}
+
+inline std::vector<i128> randomInputs(const Program& p, std::mt19937_64& rng) {
+  std::vector<i128> v;
+  for (const InputDecl& in : p.inputs()) v.push_back(randomValue(in.type.valueType(), rng));
+  return v;
+}
+
+// On n random vectors: where `check` says complete, no vector errs; every pair
+// the evaluator chooses (each part's of a product) is one check found live.
+inline void expectChosenLive(const Program& p, const CheckResult& r, Evaluator& ev, std::mt19937_64& rng, int n) {
+  for (int i = 0; i < n; ++i) {
+    EvalResult er = ev.run(randomInputs(p, rng));
+    if (r.complete == Verdict::Holds) {
+      ASSERT_FALSE(er.error);
+    }
+    for (uint32_t k : er.chosen) ASSERT_EQ(r.pairs[k].status, PairStatus::Live) << k;
+  }
+}
+
+// On n random vectors: the -O program q (newIndex: p's pair -> q's) gives p's
+// outputs and error, and chooses the same pairs renumbered.
+inline void expectSameChoices(const Program& p, const Program& q, const std::vector<int>& newIndex,
+                              std::mt19937_64& rng, int n) {
+  Evaluator ea(p), eb(q);
+  for (int i = 0; i < n; ++i) {
+    std::vector<i128> in = randomInputs(p, rng);
+    EvalResult ra = ea.run(in), rb = eb.run(in);
+    ASSERT_EQ(ra.error, rb.error);
+    ASSERT_EQ(ra.fields, rb.fields);
+    ASSERT_EQ(ra.chosen.size(), rb.chosen.size());
+    for (size_t j = 0; j < ra.chosen.size(); ++j) ASSERT_EQ(newIndex[ra.chosen[j]], static_cast<int>(rb.chosen[j]));
+  }
 }
 
 // "cond -> f1 f2 ..." per pair, ⊥ as _.
