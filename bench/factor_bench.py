@@ -85,6 +85,30 @@ for m in ms:
     rows.append(row)
     print("M=%d done: %s" % (m, row), file=sys.stderr)
 
+# Merger units: the same goals all adding to a shared field v (bench-merge).
+# "alone + adds": the goals compiled one at a time (each setting its f_i and v)
+# plus one pair adding the M values of v, the merger unit's M - 1 additions.
+merge_ms = [int(x) for x in os.environ.get("MERGE_MS", "2 4 8 16 30").split()]
+merge_flat_max = int(os.environ.get("MERGE_FLAT_MAX", "4"))
+merge_rows = []
+for m in merge_ms:
+    path = os.path.join(tmp, "bench_merge_%d.gapps" % m)
+    run([gen, "--kind", "bench-merge", "--size", str(m), "--seed", str(m), "-o", path])
+    text = open(path).read()
+    row = {"m": m}
+    row["emit_s"] = emit_time(path, [])
+    row["cells"], row["depth"], row["pairs"] = synth(path, [], "generic")
+    row["luts"], row["lut_depth"], _ = synth(path, [], "ice40")
+    row["alone_cells"], row["alone_depth"], row["alone_luts"] = alone(text, m)
+    adds = os.path.join(tmp, "adds_%d.gapps" % m)
+    terms = " ".join("(shr x%d 0)" % i for i in range(m))
+    open(adds, "w").write(re.sub(r"\(top-goal .*\)\s*$", "(top-goal (do v (+ %s)))\n" % terms, text, flags=re.S))
+    row["adds_cells"], row["adds_depth"], _ = synth(adds, [], "generic")
+    if m <= merge_flat_max:
+        row["flat_cells"], row["flat_depth"], row["flat_pairs"] = synth(path, ["--no-factor"], "generic")
+    merge_rows.append(row)
+    print("merge M=%d done: %s" % (m, row), file=sys.stderr)
+
 examples = []
 rules = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "rules")
 for f in sorted(os.listdir(rules)):
@@ -113,6 +137,19 @@ for r in rows:
     L.append("| %d | %d | %d | %.3f | %d / %d | %d / %d | %.2f | %d / %d | %d | %s |" % (
         r["m"], r["flat_pairs"], r["pairs"], r["emit_s"], r["cells"], r["depth"], r["alone_cells"],
         r["alone_depth"], r["cells"] / r["alone_cells"], r["luts"], r["lut_depth"], r["alone_luts"], fl))
+L.append("\n## Merger units\n")
+L.append("Programs: `gapps-gen --kind bench-merge --size M`: the goals above, each alternative also")
+L.append("setting a shared field v, `(defmerge v (a b) (+ a b))` with mergeability true: one product whose")
+L.append("merger unit adds the M parts' chosen values. \"alone + adds\": the M goals compiled one at a time")
+L.append("plus a one-pair program computing the M - 1 additions of the M values (the merger unit's work).\n")
+L.append("| M | factored pairs | emit s | cells / depth | alone + adds: cells / deepest + adds | cells / (alone + adds) | LUT4 / depth | flat pairs | flat cells / depth |")
+L.append("|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+for r in merge_rows:
+    fl = "%d | %d / %d" % (r["flat_pairs"], r["flat_cells"], r["flat_depth"]) if "flat_cells" in r else "- | -"
+    base = r["alone_cells"] + r["adds_cells"]
+    L.append("| %d | %d | %.3f | %d / %d | %d / %d + %d | %.2f | %d / %d | %s |" % (
+        r["m"], r["pairs"], r["emit_s"], r["cells"], r["depth"], base, r["alone_depth"], r["adds_depth"],
+        r["cells"] / base, r["luts"], r["lut_depth"], fl))
 L.append("\n## Every example, flat (`--no-factor`) and factored\n")
 L.append("| example | flat pairs | flat cells / depth | factored pairs | factored cells / depth |")
 L.append("|---|---:|---:|---:|---:|")

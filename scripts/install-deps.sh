@@ -14,7 +14,7 @@ pkgs=(
   nextpnr-ice40 fpga-icestorm           # iCE40 place and route, bitstream
   python3                               # bench/selector report and plot, JSON checks in tests/synth
   valgrind                              # instruction counts in benchmarks
-  git                                   # tests/install copies the tracked files (git ls-files)
+  strace                                # tests/install: the installed tool touches neither tree
 )
 missing=()
 for p in "${pkgs[@]}"; do

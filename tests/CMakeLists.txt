@@ -53,8 +53,8 @@ set_tests_properties(synth_uart PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 # `make demo` end to end (scripts/demo.sh), into a temporary directory.
 add_test(NAME demo COMMAND ${T}/demo/run.sh ${GAPPS})
 set_tests_properties(demo PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
-# The installed tool on its own (tests/install/run.sh): a copy of the sources built
-# and installed to a temporary prefix, then `P/bin/gapps cosim` with the copy gone.
+# The installed tool on its own (tests/install/run.sh): the build installed to a
+# temporary prefix, then `P/bin/gapps cosim` under strace, touching neither tree.
 # A full Release build of gapps: the slowest test, skipped by the ASan run (Makefile).
-add_test(NAME install COMMAND ${T}/install/run.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME install COMMAND ${T}/install/run.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(install PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1800)

@@ -4,7 +4,7 @@
 // A block's outputs are an ite over its items, the first true one's; a pair's
 // field is its stored action or the default, a product's the first part (in
 // order) whose chosen pair sets the field, else the default (eval.cpp,
-// runTree). Where a part's value is merged, a "set" Bool beside it says whether
+// runTree), or its merger unit's value over the parts' exact values. Where a part's value is merged, a "set" Bool beside it says whether
 // the chosen pair sets the field, selected like the value. `error` is
 // ¬dom(top). One term per item, block and field: linear in the tree.
 #include <optional>
@@ -34,33 +34,62 @@ public:
 private:
   // Field f of block b: the value (the default where no item is true or the
   // chosen pair leaves it ⊥) and, if `set`, whether the chosen pair sets it.
-  z3::expr block(const Block& b, size_t f, std::optional<z3::expr>* set) {
-    z3::expr x = enc_.stored(p_, f, kNoNode);
+  // exactW > 0: the exact value as a bit-vector of exactW bits (a merger
+  // unit's operand; a bool field's Bool), else the stored value.
+  z3::expr block(const Block& b, size_t f, std::optional<z3::expr>* set, int exactW = 0) {
+    z3::expr x = dflt(f, exactW);
     z3::expr s = ctx_.bool_val(false);
     for (size_t i = b.items.size(); i-- > 0;) {
       const Item& it = b.items[i];
       const z3::expr v = tree_.valid(it);
       std::optional<z3::expr> is;
-      x = z3::ite(v, item(it, f, set ? &is : nullptr), x);
+      x = z3::ite(v, item(it, f, set ? &is : nullptr, exactW), x);
       if (set) s = z3::ite(v, *is, s);
     }
     if (set) *set = s;
     return x;
   }
 
-  z3::expr item(const Item& it, size_t f, std::optional<z3::expr>* set) {
+  z3::expr dflt(size_t f, int exactW) {
+    const FieldDecl& fd = p_.fields()[f];
+    if (!exactW || fd.type.kind != VType::Int) return enc_.stored(p_, f, kNoNode);
+    return enc_.constAt(fd.dflt, exactW);
+  }
+  z3::expr value(NodeId a, size_t f, int exactW) {
+    if (!exactW) return enc_.stored(p_, f, a);
+    if (a == kNoNode) return dflt(f, exactW);
+    return p_.fields()[f].type.kind == VType::Int ? enc_.valueAt(a, exactW) : enc_.boolean(a);
+  }
+
+  z3::expr item(const Item& it, size_t f, std::optional<z3::expr>* set, int exactW) {
     if (it.kind == Item::PairItem) {
       const NodeId a = p_.pairs[it.index].action[f];
       if (set) *set = ctx_.bool_val(a != kNoNode);
-      return enc_.stored(p_, f, a);
+      return value(a, f, exactW);
+    }
+    const Product& pd = p_.products[it.index];
+    if (const Merge* mg = pd.mergeOf(f)) {
+      // The merger unit: its leaves bound to the parts' exact values and set
+      // bits, then its merged value as any node.
+      z3::expr any = ctx_.bool_val(false);
+      for (size_t m = 0; m < pd.parts.size(); ++m) {
+        if (mg->value[m] == kNoNode) continue;
+        const ValueType& t = p_.dag.node(mg->value[m]).type;
+        std::optional<z3::expr> sm;
+        const z3::expr v = block(pd.parts[m], f, &sm, t.kind == VType::Int ? reprWidth(t) : 1);
+        enc_.bind(mg->value[m], v);
+        if (!p_.dag.isConst(mg->set[m])) enc_.bind(mg->set[m], *sm);
+        any = any || *sm;
+      }
+      if (set) *set = any;
+      return value(mg->out, f, exactW);
     }
     // The first part whose chosen pair sets f; built from the last part back.
-    const Product& pd = p_.products[it.index];
-    z3::expr x = enc_.stored(p_, f, kNoNode);
+    z3::expr x = dflt(f, exactW);
     z3::expr any = ctx_.bool_val(false);
     for (size_t m = pd.parts.size(); m-- > 0;) {
       std::optional<z3::expr> sm;
-      const z3::expr v = block(pd.parts[m], f, &sm);
+      const z3::expr v = block(pd.parts[m], f, &sm, exactW);
       x = z3::ite(*sm, v, x);
       any = any || *sm;
     }

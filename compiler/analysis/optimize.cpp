@@ -160,7 +160,7 @@ private:
   // else the product, appended to made_, and its new valid's term.
   std::optional<z3::expr> product(size_t k, const std::optional<z3::expr>& lit) {
     const Product& pd = p_.products[k];
-    Product np{pd.cond, {}, pd.origin};
+    Product np{pd.cond, {}, pd.origin, pd.merges};
     z3::expr_vector valid(ctx_);
     valid.push_back(enc_.boolean(pd.cond));
     bool empty = false;
@@ -193,7 +193,7 @@ private:
       }
       const size_t at = q_.products.size();
       q_.products.push_back({});
-      Product np{made_[it.index].cond, {}, made_[it.index].origin};
+      Product np{made_[it.index].cond, {}, made_[it.index].origin, made_[it.index].merges};
       for (const Block& part : made_[it.index].parts) np.parts.push_back(renumber(part));
       q_.products[at] = std::move(np);
       nb.items.push_back({Item::ProductItem, static_cast<uint32_t>(at)});

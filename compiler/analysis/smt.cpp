@@ -65,6 +65,11 @@ z3::expr SmtEncoder::boolean(NodeId n) {
   return e != ctx_.bv_val(0, e.get_sort().bv_size());
 }
 
+void SmtEncoder::bind(NodeId leaf, z3::expr e) {
+  if (memo_.size() < dag_.size()) memo_.resize(dag_.size());
+  memo_[static_cast<size_t>(leaf)] = std::move(e);
+}
+
 z3::expr SmtEncoder::valueAt(NodeId n, int w) { return resizeBv(value(n), reprWidth(dag_.node(n).type), w); }
 
 z3::expr SmtEncoder::encode(NodeId id) {
@@ -81,6 +86,7 @@ z3::expr SmtEncoder::encode(NodeId id) {
   auto out = [&](const z3::expr& e, int from) { return resizeBv(e, from, r); };
 
   switch (n.op) {
+    case Op::Chosen: break;  // bound, never encoded (below)
     case Op::Const:
       if (t.kind == VType::Bool) return ctx_.bool_val(n.value != 0);
       if (t.kind == VType::Str) return bvConst(n.value, kStrWidth);
@@ -167,6 +173,7 @@ z3::expr SmtEncoder::encode(NodeId id) {
       return z3::ite(c, raw(1), raw(2));
     }
   }
+  if (n.op == Op::Chosen) throw std::logic_error("SmtEncoder: a merger unit's leaf encoded before it was bound");
   throw std::logic_error("SmtEncoder: unknown operation");
 }
 

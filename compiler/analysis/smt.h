@@ -56,6 +56,11 @@ public:
   // wraps), a bool field's Bool, a string field's table index (32 bits).
   // `p.dag` must be the DAG this encoder encodes.
   z3::expr stored(const Program& p, size_t f, NodeId a);
+  // An Op::Chosen leaf (a merger unit's operand) stands for e: a Bool, or a
+  // bit-vector of reprWidth(its type). Before any node above it is encoded.
+  void bind(NodeId leaf, z3::expr e);
+  // The integer v as a w-bit vector.
+  z3::expr constAt(i128 v, int w) { return bvConst(v, w); }
 
   // The value of input i in a model (bools 0/1), as the evaluator takes it.
   i128 inputValue(const z3::model& m, size_t i) const;

@@ -50,7 +50,8 @@ Evaluator::Step Evaluator::compile(Op op, i128 k, const ValueType& type, const s
     case Op::Xor: s.kind = Kind::Xor; return s;
     case Op::Mux: s.kind = Kind::Mux; return s;
     case Op::BitNot:
-    case Op::Const: break;
+    case Op::Const:
+    case Op::Chosen: break;
   }
   s.kind = Kind::Apply;
   s.a = static_cast<uint32_t>(slow.size());
@@ -145,7 +146,16 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
     for (NodeId a : pr.action)
       if (a != kNoNode) need[static_cast<size_t>(a)] = 1;
   }
-  for (const Product& pd : p.products) need[static_cast<size_t>(pd.cond)] = 1;
+  for (const Product& pd : p.products) {
+    need[static_cast<size_t>(pd.cond)] = 1;
+    for (const Merge& m : pd.merges) {
+      need[static_cast<size_t>(m.out)] = 1;
+      for (NodeId x : m.value)
+        if (x != kNoNode) need[static_cast<size_t>(x)] = 1;
+      for (NodeId x : m.set)
+        if (x != kNoNode) need[static_cast<size_t>(x)] = 1;
+    }
+  }
   // Operands have smaller ids, so one backward sweep marks everything needed.
   for (size_t i = dag.size(); i-- > 0;)
     if (need[i])
@@ -160,7 +170,8 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
     const uint32_t slot = static_cast<uint32_t>(vals_.size());
     slotOf_[i] = slot;
     vals_.push_back(n.op == Op::Const ? n.value : 0);  // a constant: the same every vector
-    if (n.op == Op::Const) continue;
+    // A merger unit's leaf is written by the tree walk (mergedValue), not computed.
+    if (n.op == Op::Const || n.op == Op::Chosen) continue;
     args.clear();
     for (NodeId a : n.args) args.push_back(slotOf_[static_cast<size_t>(a)]);
     stepOf[i] = static_cast<uint32_t>(all_.size());
@@ -188,6 +199,7 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
   if (p.factored()) {
     lazy_ = false;
     buildCones(stepOf);
+    buildMerges(stepOf);
   }
   for (const Pair& pr : p.pairs) {
     condSlot_.push_back(slotOf_[static_cast<size_t>(pr.cond)]);
@@ -324,6 +336,101 @@ void Evaluator::buildCones(const std::vector<uint32_t>& stepOf) {
   computed_.assign(vals_.size(), 0);
 }
 
+void Evaluator::buildMerges(const std::vector<uint32_t>& stepOf) {
+  const ExprDag& dag = p_.dag;
+  // Pairs are numbered depth first along the tree: a product's are a range.
+  productPairs_.assign(p_.products.size(), {0, 0});
+  auto range = [&](auto& self, const Block& b) -> std::pair<uint32_t, uint32_t> {
+    uint32_t lo = UINT32_MAX, hi = 0;
+    for (const Item& it : b.items) {
+      std::pair<uint32_t, uint32_t> r{it.index, it.index + 1};
+      if (it.kind == Item::ProductItem) {
+        r = {UINT32_MAX, 0};
+        for (const Block& part : p_.products[it.index].parts) {
+          auto q = self(self, part);
+          r = {std::min(r.first, q.first), std::max(r.second, q.second)};
+        }
+        productPairs_[it.index] = r;
+      }
+      lo = std::min(lo, r.first);
+      hi = std::max(hi, r.second);
+    }
+    return {lo, hi};
+  };
+  range(range, p_.top);
+  std::vector<NodeId> stack, got;
+  std::vector<char> seen(dag.size(), 0);
+  for (const Product& pd : p_.products) {
+    std::vector<MergeSteps> ms;
+    for (const Merge& m : pd.merges) {
+      hasMerges_ = true;
+      // The whole cone of the merged value (but its leaves), so that it is
+      // right whatever the cones computed before it. O(cone) a vector.
+      got.clear();
+      stack.assign(1, m.out);
+      std::fill(seen.begin(), seen.end(), 0);
+      while (!stack.empty()) {
+        NodeId x = stack.back();
+        stack.pop_back();
+        if (seen[static_cast<size_t>(x)]) continue;
+        seen[static_cast<size_t>(x)] = 1;
+        got.push_back(x);
+        for (NodeId a : dag.node(x).args) stack.push_back(a);
+      }
+      std::sort(got.begin(), got.end());
+      MergeSteps st;
+      st.begin = static_cast<uint32_t>(mergeSteps_.size());
+      for (NodeId x : got)
+        if (stepOf[static_cast<size_t>(x)] != ~0u) mergeSteps_.push_back(all_[stepOf[static_cast<size_t>(x)]]);
+      st.end = static_cast<uint32_t>(mergeSteps_.size());
+      ms.push_back(st);
+    }
+    productMerges_.push_back(std::move(ms));
+  }
+}
+
+// Field f of item `it` as the tree chose it (r.chosen): its exact value (the
+// field's default where the chosen pair leaves it ⊥) and *set, whether that
+// pair sets it. A product's is its merger unit's, else its first part's that sets it.
+i128 Evaluator::mergedValue(const Item& it, size_t f, const EvalResult& r, bool* set,
+                            const std::vector<i128>& inputs) {
+  const i128 dflt = p_.fields()[f].type.kind == VType::Str ? 0 : p_.fields()[f].dflt;
+  if (it.kind == Item::PairItem) {
+    const NodeId a = p_.pairs[it.index].action[f];
+    *set = a != kNoNode;
+    return a == kNoNode ? dflt : vals_[slotOf_[static_cast<size_t>(a)]];
+  }
+  const Product& pd = p_.products[it.index];
+  const Merge* mg = pd.mergeOf(f);
+  i128 first = dflt;
+  bool any = false;
+  for (size_t m = 0; m < pd.parts.size(); ++m) {
+    // The part's chosen item: the one whose pairs hold a chosen pair.
+    const Item* chosen = nullptr;
+    for (const Item& k : pd.parts[m].items) {
+      const std::pair<uint32_t, uint32_t> rg =
+          k.kind == Item::PairItem ? std::make_pair(k.index, k.index + 1) : productPairs_[k.index];
+      for (uint32_t c : r.chosen)
+        if (c >= rg.first && c < rg.second) chosen = &k;
+      if (chosen) break;
+    }
+    bool sm = false;
+    const i128 v = chosen ? mergedValue(*chosen, f, r, &sm, inputs) : dflt;
+    if (mg && mg->value[m] != kNoNode) {
+      vals_[slotOf_[static_cast<size_t>(mg->value[m])]] = v;
+      if (!p_.dag.isConst(mg->set[m])) vals_[slotOf_[static_cast<size_t>(mg->set[m])]] = sm;
+    }
+    if (sm && !any) first = v;
+    any = any || sm;
+  }
+  *set = any;
+  if (!mg) return first;
+  const MergeSteps& st = productMerges_[it.index][static_cast<size_t>(mg - pd.merges.data())];
+  exec(mergeSteps_.data() + st.begin, mergeSteps_.data() + st.end, vals_.data(), inputs.data(), argSlots_.data(),
+       slow_.data(), operands_);
+  return vals_[slotOf_[static_cast<size_t>(mg->out)]];
+}
+
 void Evaluator::runCone(std::pair<uint32_t, uint32_t> c, const std::vector<i128>& inputs) {
   if (!coned_) return;  // all_ computed already
   for (uint32_t i = c.first; i < c.second; ++i) {
@@ -402,6 +509,25 @@ void Evaluator::runTree(const std::vector<i128>& inputs, EvalResult& r, bool all
     for (uint32_t k : r.chosen) runCone(actCone_[k], inputs);
   coned_ = saved;
   r.pair = r.error ? -1 : overflow ? -2 : static_cast<int64_t>(flat);
+  if (hasMerges_ && !r.error) {
+    // Through the tree: a merger unit needs its parts' values, not only the first.
+    const Block& top = p_.top;
+    const Item* item = nullptr;
+    for (const Item& it : top.items) {
+      const std::pair<uint32_t, uint32_t> rg =
+          it.kind == Item::PairItem ? std::make_pair(it.index, it.index + 1) : productPairs_[it.index];
+      if (r.chosen[0] >= rg.first && r.chosen[0] < rg.second) {
+        item = &it;
+        break;
+      }
+    }
+    for (size_t f = 0; f < nf; ++f) {
+      bool set = false;
+      const i128 v = mergedValue(*item, f, r, &set, inputs);
+      r.fields[f] = set ? stored(f, v) : fieldOut_[f].dflt;
+    }
+    return;
+  }
   // Field by field: the first chosen pair (in part order) that sets it.
   for (size_t f = 0; f < nf; ++f) {
     const FieldOut& o = fieldOut_[f];

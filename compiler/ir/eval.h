@@ -123,6 +123,18 @@ private:
   // cone step; past kLazyLimit x all_ steps (cones sharing most nodes) they are
   // dropped and all_ is computed instead.
   void buildCones(const std::vector<uint32_t>& stepOf);
+  // Merger units (Product::Merge): per product the range of its pairs, and
+  // per merge the steps of its merged value's cone, run once its leaves hold
+  // the parts' chosen values (mergedValue).
+  void buildMerges(const std::vector<uint32_t>& stepOf);
+  i128 mergedValue(const Item& it, size_t f, const EvalResult& r, bool* set, const std::vector<i128>& inputs);
+  struct MergeSteps {
+    uint32_t begin = 0, end = 0;  // into mergeSteps_
+  };
+  bool hasMerges_ = false;
+  std::vector<std::pair<uint32_t, uint32_t>> productPairs_;
+  std::vector<std::vector<MergeSteps>> productMerges_;  // per product, per merge
+  std::vector<Step> mergeSteps_;
   void runCone(std::pair<uint32_t, uint32_t> c, const std::vector<i128>& inputs);
   bool coned_ = false;
   uint32_t epoch_ = 0;

@@ -101,6 +101,40 @@ NodeId ExprDag::addInput(ValueType t) {
   return intern(std::move(n));
 }
 
+NodeId ExprDag::addChosen(ValueType t) { return intern(Node{Op::Chosen, t, {}, chosen_++}); }
+
+NodeId ExprDag::substitute(NodeId root, const std::unordered_map<NodeId, NodeId>& with, std::string* err) {
+  std::unordered_map<NodeId, NodeId> done(with);
+  // Operands have smaller ids: post-order without recursion (a DAG may be deep).
+  std::vector<std::pair<NodeId, bool>> stack{{root, false}};
+  while (!stack.empty()) {
+    auto [x, ready] = stack.back();
+    stack.pop_back();
+    if (done.count(x)) continue;
+    const Node& n = nodes_[static_cast<size_t>(x)];
+    if (n.args.empty()) {
+      done[x] = x;
+      continue;
+    }
+    if (!ready) {
+      stack.push_back({x, true});
+      for (NodeId a : n.args) stack.push_back({a, false});
+      continue;
+    }
+    std::vector<NodeId> args;
+    bool same = true;
+    for (NodeId a : n.args) {
+      args.push_back(done.at(a));
+      if (args.back() == kNoNode) return kNoNode;
+      same = same && args.back() == a;
+    }
+    const Op op = n.op;
+    const int k = static_cast<int>(n.value);
+    done[x] = same ? x : make(op, std::move(args), err, k);
+  }
+  return done.at(root);
+}
+
 NodeId ExprDag::constInt(i128 v) {
   // Looked up before its type is made (the widths of v, several 128-bit steps):
   // most requests are for a constant made already. An int's key has no operand (intern).
@@ -340,6 +374,7 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
     }
     case Op::Const:
     case Op::Input:
+    case Op::Chosen:
     case Op::And:
     case Op::Or: break;
   }
@@ -381,6 +416,7 @@ std::string ExprDag::print(NodeId id, const std::vector<std::string>& inputNames
       }
       return toString(n.value);
     case Op::Input: return inputNames[static_cast<size_t>(n.value)];
+    case Op::Chosen: return "chosen" + toString(n.value);
     default: break;
   }
   std::string s = "(";

@@ -56,6 +56,13 @@ class ExprDag {
 public:
   // Inputs are registered first, in declaration order: input(i) is node i.
   NodeId addInput(ValueType t);
+  // A new Op::Chosen leaf of type t: what a product's part chooses at run time
+  // (Product::Merge). Each call makes a distinct node.
+  NodeId addChosen(ValueType t);
+  // root with the nodes of `with` (Chosen leaves) replaced, rebuilt through
+  // make() (so simplified as any node is); kNoNode with *err on a width error.
+  // O(nodes of root's cone).
+  NodeId substitute(NodeId root, const std::unordered_map<NodeId, NodeId>& with, std::string* err);
   NodeId constInt(i128 v);
   NodeId constBool(bool b);
   NodeId constStr(const std::string& s);
@@ -138,6 +145,7 @@ private:
   std::vector<std::string> strings_;
   std::unordered_map<std::string, i128> stringIds_;
   int inputs_ = 0;
+  int chosen_ = 0;
 };
 
 }  // namespace gapps

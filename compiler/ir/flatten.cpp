@@ -3,42 +3,74 @@
 
 #include <fmt/format.h>
 
+#include <unordered_map>
+
 namespace gapps {
 
 namespace {
 
 struct Flattener {
   const Program& p;
+  ExprDag& dag;  // the flat program's (merged values are made in it)
+  std::string err;
 
-  // The pairs of block b, each as (its conditions, its chosen leaf pairs).
+  // The pairs of block b, each as (its conditions, its action, its origin).
   struct Combo {
     std::vector<NodeId> conds;
-    std::vector<uint32_t> leaves;
-    const Origin* origin;  // a combination comes from the `and` that made its product
+    std::vector<NodeId> action;  // per field, kNoNode: ⊥
+    const Origin* origin;        // a combination comes from the `and` that made its product
   };
+  // Field f of a combination: ⊥ takes the other part; where both set it, the
+  // first part's value, or the merger unit's merge of the two (its leaves
+  // replaced by the values).
+  NodeId mergeField(const Product& pd, size_t f, const std::vector<const Combo*>& parts) {
+    const Merge* mg = pd.mergeOf(f);
+    if (!mg) {
+      for (const Combo* c : parts)
+        if (c->action[f] != kNoNode) return c->action[f];
+      return kNoNode;
+    }
+    std::unordered_map<NodeId, NodeId> with;
+    bool any = false;
+    const FieldDecl& fd = p.fields()[f];
+    for (size_t m = 0; m < parts.size(); ++m) {
+      if (mg->value[m] == kNoNode) continue;
+      const NodeId a = parts[m]->action[f];
+      any = any || a != kNoNode;
+      with[mg->value[m]] = a != kNoNode ? a : fd.type.kind == VType::Bool ? dag.constBool(fd.dflt != 0)
+                                                                           : dag.constInt(fd.dflt);
+      if (!dag.isConst(mg->set[m])) with[mg->set[m]] = dag.constBool(a != kNoNode);
+    }
+    if (!any) return kNoNode;
+    const NodeId r = dag.substitute(mg->out, with, &err);
+    return r;
+  }
   std::vector<Combo> block(const Block& b) {
     std::vector<Combo> res;
+    const size_t nf = p.fields().size();
     for (const Item& it : b.items) {
       if (it.kind == Item::PairItem) {
-        res.push_back({{p.pairs[it.index].cond}, {it.index}, &p.pairs[it.index].origin});
+        res.push_back({{p.pairs[it.index].cond}, p.pairs[it.index].action, &p.pairs[it.index].origin});
         continue;
       }
       const Product& pd = p.products[it.index];
-      std::vector<Combo> acc = {{{pd.cond}, {}, &pd.origin}};
-      for (const Block& part : pd.parts) {
-        const std::vector<Combo> ks = block(part);
-        std::vector<Combo> next;
-        for (const Combo& a : acc)
-          for (const Combo& k : ks) {
-            Combo c = a;
-            c.conds.insert(c.conds.end(), k.conds.begin(), k.conds.end());
-            c.leaves.insert(c.leaves.end(), k.leaves.begin(), k.leaves.end());
-            next.push_back(std::move(c));
-          }
-        acc = std::move(next);
+      std::vector<std::vector<Combo>> parts;
+      for (const Block& part : pd.parts) parts.push_back(block(part));
+      // Every combination, the first part outermost (LANGUAGE.md's order).
+      std::vector<size_t> at(parts.size(), 0);
+      std::vector<const Combo*> cs(parts.size());
+      for (;;) {
+        Combo c{{pd.cond}, std::vector<NodeId>(nf, kNoNode), &pd.origin};
+        for (size_t m = 0; m < parts.size(); ++m) {
+          cs[m] = &parts[m][at[m]];
+          c.conds.insert(c.conds.end(), cs[m]->conds.begin(), cs[m]->conds.end());
+        }
+        for (size_t f = 0; f < nf; ++f) c.action[f] = mergeField(pd, f, cs);
+        res.push_back(std::move(c));
+        size_t m = parts.size();
+        while (m-- > 0 && ++at[m] == parts[m].size()) at[m] = 0;
+        if (m == SIZE_MAX) break;
       }
-      for (Combo& c : acc) c.origin = &pd.origin;
-      res.insert(res.end(), acc.begin(), acc.end());
     }
     return res;
   }
@@ -64,20 +96,17 @@ bool flattenProgram(const Program& p, uint64_t maxPairs, Program* out, std::stri
     out->pairs = p.pairs;
     return true;
   }
-  Flattener fl{p};
-  const size_t nf = p.fields().size();
-  for (const Flattener::Combo& c : fl.block(p.top)) {
+  Flattener fl{p, out->dag, {}};
+  for (Flattener::Combo& c : fl.block(p.top)) {
     Pair pr;
-    pr.cond = out->dag.mkAnd(std::vector<NodeId>(c.conds));
-    pr.action.assign(nf, kNoNode);
-    for (size_t f = 0; f < nf; ++f)
-      for (uint32_t k : c.leaves)
-        if (p.pairs[k].action[f] != kNoNode) {
-          pr.action[f] = p.pairs[k].action[f];
-          break;
-        }
+    pr.cond = out->dag.mkAnd(std::move(c.conds));
+    pr.action = std::move(c.action);
     pr.origin = *c.origin;
     out->pairs.push_back(std::move(pr));
+  }
+  if (!fl.err.empty()) {
+    *why = "a merged value: " + fl.err;
+    return false;
   }
   return true;
 }

@@ -27,6 +27,10 @@ enum class Op {
   Eq, Ne, Lt, Le,
   And, Or, Not, Xor,
   Mux,
+  // A value chosen at run time by a product's part (a leaf, like an input):
+  // the operand of a merger unit (Product::Merge). Never in a pair's
+  // condition or action; value: its number, distinct per node.
+  Chosen,
 };
 
 struct OpInfo {

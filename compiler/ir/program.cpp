@@ -1,6 +1,8 @@
 // The reduced program: its small accessors and its printing (`gapps reduce`): see program.h.
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "ir/program.h"
 
 namespace gapps {
@@ -34,7 +36,10 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
     root(pr.cond);
     for (NodeId a : pr.action) root(a);
   }
-  for (const Product& pd : p.products) root(pd.cond);
+  for (const Product& pd : p.products) {
+    root(pd.cond);
+    for (const Merge& m : pd.merges) root(m.out);
+  }
   while (!stack.empty()) {
     NodeId n = stack.back();
     stack.pop_back();
@@ -95,6 +100,18 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
         out += fmt::format("{}  part {}:\n", indent, k + 1);
         self(self, pd.parts[k], indent + "    ");
       }
+      // A merger unit: its leaves named after the part and field they choose.
+      for (const Merge& m : pd.merges) {
+        const std::string& fn = p.fields()[m.field].name;
+        std::unordered_map<NodeId, std::string> leaves = named;
+        for (size_t k = 0; k < m.value.size(); ++k) {
+          if (m.value[k] == kNoNode) continue;
+          leaves[m.value[k]] = fmt::format("part{}.{}", k + 1, fn);
+          if (!dag.isConst(m.set[k])) leaves[m.set[k]] = fmt::format("part{}.{}?", k + 1, fn);
+        }
+        out += fmt::format("{}  merge {} = {}  ; the defmerge folded over the parts that set it\n", indent, fn,
+                           dag.print(m.out, inputs, &leaves));
+      }
     }
   };
   block(block, p.top, "");
@@ -130,6 +147,61 @@ uint64_t flatCount(const Program& p, const Block& b) {
     n += k;
   }
   return n;
+}
+
+namespace {
+
+void setBelow(const Program& p, const Item& it, std::vector<char>& m) {
+  if (it.kind == Item::PairItem) {
+    for (size_t f = 0; f < m.size(); ++f) m[f] = m[f] || p.pairs[it.index].action[f] != kNoNode;
+    return;
+  }
+  for (const Block& b : p.products[it.index].parts)
+    for (const Item& k : b.items) setBelow(p, k, m);
+}
+
+}  // namespace
+
+std::vector<char> fieldsSetIn(const Program& p, const Block& b) {
+  std::vector<char> m(p.fields().size(), 0);
+  for (const Item& it : b.items) setBelow(p, it, m);
+  return m;
+}
+
+bool alwaysSets(const Program& p, const Block& b, size_t f) {
+  for (const Item& it : b.items) {
+    if (it.kind == Item::PairItem) {
+      if (p.pairs[it.index].action[f] == kNoNode) return false;
+      continue;
+    }
+    bool any = false;
+    for (const Block& part : p.products[it.index].parts) any = any || alwaysSets(p, part, f);
+    if (!any) return false;
+  }
+  return true;
+}
+
+ValueType exactRange(const Program& p, const Block& b, size_t f) {
+  const i128 d = p.fields()[f].dflt;
+  i128 lo = d, hi = d;
+  auto add = [&](const ValueType& t) {
+    lo = std::min(lo, t.lo);
+    hi = std::max(hi, t.hi);
+  };
+  for (const Item& it : b.items) {
+    if (it.kind == Item::PairItem) {
+      const NodeId a = p.pairs[it.index].action[f];
+      if (a != kNoNode) add(p.dag.node(a).type);
+      continue;
+    }
+    const Product& pd = p.products[it.index];
+    if (const Merge* m = pd.mergeOf(f)) {
+      add(p.dag.node(m->out).type);
+      continue;
+    }
+    for (const Block& part : pd.parts) add(exactRange(p, part, f));
+  }
+  return ValueType::range(lo, hi);
 }
 
 }  // namespace gapps

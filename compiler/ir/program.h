@@ -57,10 +57,32 @@ struct Item {
 struct Block {
   std::vector<Item> items;
 };
+// A merger unit: a field with a `defmerge` that several parts may set
+// (its mergeability the constant true, so no pair is dropped and no test
+// couples the parts). Its value is the merge folded left over the parts that
+// set it, in part order, as the flat program merges the conjuncts' values:
+// acc := part's value where acc is unset, merge(acc, value) where both are.
+// Values are exact here (the field's store wraps only the result).
+struct Merge {
+  size_t field = 0;
+  // Per part: an Op::Chosen leaf, the part's chosen pair's exact value of
+  // the field (its default if the pair leaves it ⊥), and whether it sets it
+  // (an Op::Chosen bool, or the constant true where every pair of the part
+  // sets it); kNoNode both for a part that never sets the field.
+  std::vector<NodeId> value, set;
+  NodeId out = kNoNode;  // the merged value, a node over those leaves
+};
+
 struct Product {
   NodeId cond = kNoNode;     // conjoined outside the parts: the `if` conditions and prio guards above it
   std::vector<Block> parts;  // two or more, none empty
   Origin origin;             // the `and` that made it
+  std::vector<Merge> merges;  // by field, ascending
+  const Merge* mergeOf(size_t f) const {
+    for (const Merge& m : merges)
+      if (m.field == f) return &m;
+    return nullptr;
+  }
 };
 
 struct Program {
@@ -98,5 +120,13 @@ std::string printProgram(const Program& p, const SourceManager& sm);
 // and products, saturating at UINT64_MAX (a 30-way product of 4 is 2^60).
 uint64_t flatCount(const Program& p, const Block& b);
 uint64_t flatCount(const Program& p, const Item& it);
+
+// Per field: some pair of block b (at any depth) sets it. O(pairs of b x fields).
+std::vector<char> fieldsSetIn(const Program& p, const Block& b);
+// Every pair the block can choose sets field f (so its "set" bit is the constant 1).
+bool alwaysSets(const Program& p, const Block& b, size_t f);
+// The range of field f's exact value over block b's pairs (at any depth): their
+// values, merged values, and the default where a pair leaves it ⊥. Int fields.
+ValueType exactRange(const Program& p, const Block& b, size_t f);
 
 }  // namespace gapps

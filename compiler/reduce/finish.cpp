@@ -265,8 +265,72 @@ void Reducer::finishProduct(const RawPair& it, NodeId c) {
     prog_->products.resize(productsAt);
     return;
   }
+  if (!buildMerges(pd, o->product->flatOrigin)) {
+    prog_->pairs.resize(pairsAt);
+    prog_->products.resize(productsAt);
+    return;
+  }
   prog_->products[productsAt] = std::move(pd);
   block_->items.push_back({Item::ProductItem, static_cast<uint32_t>(productsAt)});
+}
+
+// A merger unit for each int or bool field with a `defmerge` that two or more
+// parts may set (independent() admitted it: its mergeability is the constant
+// true, or every value is one expression). Its operands are Op::Chosen leaves
+// of one type, the range of the values any setter can give it; the body is
+// the defmerge's, lowered once per setter after the first. Cost: O(parts x
+// body) nodes per merged field, where the cross product has a body per pair.
+bool Reducer::buildMerges(Product& pd, const OriginRec* orig) {
+  ExprDag& dag = prog_->dag;
+  for (size_t f = 0; f < mod_.fields.size(); ++f) {
+    const MergeDef& mf = mod_.merge[f];
+    if (!mf.body || mod_.fields[f].type.kind == VType::Str) continue;
+    std::vector<size_t> setters;
+    for (size_t m = 0; m < pd.parts.size(); ++m)
+      if (fieldsSetIn(*prog_, pd.parts[m])[f]) setters.push_back(m);
+    if (setters.size() < 2) continue;
+    const bool isBool = mod_.fields[f].type.kind == VType::Bool;
+    ValueType t = ValueType::boolean();
+    if (!isBool) {
+      i128 lo = mod_.fields[f].dflt, hi = lo;
+      for (size_t m : setters) {
+        const ValueType r = exactRange(*prog_, pd.parts[m], f);
+        lo = std::min(lo, r.lo);
+        hi = std::max(hi, r.hi);
+      }
+      t = ValueType::range(lo, hi);
+    }
+    Merge mg;
+    mg.field = f;
+    mg.value.assign(pd.parts.size(), kNoNode);
+    mg.set.assign(pd.parts.size(), kNoNode);
+    for (size_t m : setters) {
+      mg.value[m] = dag.addChosen(t);
+      mg.set[m] = alwaysSets(*prog_, pd.parts[m], f) ? dag.constBool(true) : dag.addChosen(ValueType::boolean());
+    }
+    // acc := the first setter's; then per setter: its value where acc is
+    // unset, merge(acc, its value) where both are, acc where it is unset.
+    NodeId acc = mg.value[setters[0]], accSet = mg.set[setters[0]];
+    std::string err;
+    for (size_t i = 1; i < setters.size() && acc != kNoNode; ++i) {
+      const size_t m = setters[i];
+      const Term* body = mergeBody(mf, lower_.symbolFor(acc), lower_.symbolFor(mg.value[m]));
+      const NodeId both = isBool ? lower_.lowerBool(body) : lower_.lower(body);
+      if (both == kNoNode) return false;  // reported
+      NodeId v = dag.make(Op::Mux, {accSet, both, mg.value[m]}, &err);
+      if (v != kNoNode) v = dag.make(Op::Mux, {mg.set[m], v, acc}, &err);
+      if (v == kNoNode) {
+        diags_.error(orig->formLoc, fmt::format("in the merge of field '{}': {}", mod_.fields[f].name, err),
+                     {{mf.loc, "the field's defmerge"}});
+        return false;
+      }
+      acc = v;
+      accSet = dag.mkOr({accSet, mg.set[m]});
+    }
+    mg.out = acc;
+    pd.merges.push_back(std::move(mg));
+  }
+  return true;
 }
 
 void Reducer::buildStringTables() {

@@ -90,6 +90,12 @@ NodeId RexLowering::lower(const Term* t) {
   return n;
 }
 
+const Term* RexLowering::symbolFor(NodeId n) {
+  const Term* t = terms_.sym(fmt::format("node {}", n), Loc{});
+  bound_.emplace(t->name, n);
+  return t;
+}
+
 NodeId RexLowering::lowerBool(const Term* t) {
   if (t->kind == TermKind::Int && (t->ival == 0 || t->ival == 1)) return dag_.constBool(t->ival == 1);
   NodeId n = lower(t);
@@ -112,6 +118,7 @@ NodeId RexLowering::lowerUncached(const Term* t) {
       if (t->name == falseName_) return dag_.constBool(false);
       int i = mod_.inputIndex(n);
       if (i >= 0) return inputNodes_[static_cast<size_t>(i)];
+      if (auto b = bound_.find(t->name); b != bound_.end()) return b->second;
       diags_.error(t->loc, fmt::format("'{}' is not a Rex value here: not an input, constant or bound parameter", n),
                    chainNotes());
       return kNoNode;

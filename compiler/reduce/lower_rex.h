@@ -25,6 +25,10 @@ public:
   NodeId lower(const Term* t);
   // Lowers where a bool is expected: the literals 0 and 1 are accepted as false/true.
   NodeId lowerBool(const Term* t);
+  // A symbol term standing for node n, for a merger unit's body over nodes
+  // that are not terms (Op::Chosen leaves and the fold's accumulator). Its
+  // name cannot be written in a source (it has a space). O(1).
+  const Term* symbolFor(NodeId n);
 
 private:
   NodeId lowerUncached(const Term* t);
@@ -38,6 +42,7 @@ private:
   TermArena& terms_;
   DiagEngine& diags_;
   std::vector<NodeId> inputNodes_;
+  absl::flat_hash_map<const std::string*, NodeId> bound_;  // symbolFor's names
   absl::flat_hash_map<const Term*, NodeId> byPtr_;
   absl::flat_hash_map<const Term*, NodeId, TermHash, TermEq> byValue_;
   // The defrex expansions in progress, outermost first. Their notes are made

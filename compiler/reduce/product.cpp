@@ -83,11 +83,13 @@ bool Reducer::independent(PairSpan a, PairSpan b) {
   for (const RawPair& q : b) sb |= q.set;
   for (uint64_t m = sa & sb; m; m &= m - 1) {
     const size_t f = static_cast<size_t>(__builtin_ctzll(m));
-    // A merge function needs a merger unit over both chosen values: not yet
-    // built, so such a field couples the sides (the product is expanded).
-    if (mod_.merge[f].body) return false;
+    // A merge function is a merger unit over the chosen values (Merge in
+    // program.h), for int and bool fields; a string field's merge couples
+    // the sides (the product is expanded, exactly).
+    if (mod_.merge[f].body && mod_.fields[f].type.kind == VType::Str) return false;
     if (const Term* mg = mod_.mergeability[f].body) {
-      // Mergeable whatever the values: the merge is the default, the left value.
+      // Mergeable whatever the values: the merge is the field's, or the
+      // default, the left value.
       if (!mg->ground) return false;
       NodeId n = lower_.lowerBool(mg);
       if (n == kNoNode || !prog_->dag.isTrue(n)) return false;
@@ -123,10 +125,18 @@ Res Reducer::makeProduct(Res sa, Res sb, uint64_t flat, size_t pairs, const Orig
   // unconditional product under the same environment gives its parts instead,
   // so that (and A B C) is one product of three (the merge, the leftmost
   // value, is associative).
-  auto addSide = [&](Res r) {
+  uint64_t setA = 0, setB = 0;
+  for (const RawPair& p : view(conds_, sa)) setA |= p.set;
+  for (const RawPair& p : view(conds_, sb)) setB |= p.set;
+  // A merge function need not be associative: merge(a, merge(b, c)) is the
+  // right side kept whole where a field with one is set on both sides.
+  bool flattenRight = true;
+  for (uint64_t m = setA & setB; m; m &= m - 1)
+    if (mod_.merge[static_cast<size_t>(__builtin_ctzll(m))].body) flattenRight = false;
+  auto addSide = [&](Res r, bool flatten) {
     const PairSpan ps = view(conds_, r);
     for (const RawPair& p : ps) set |= p.set;
-    if (ps.n == 1) {
+    if (flatten && ps.n == 1) {
       const RawPair& p = *ps.begin();
       if (isProduct(p) && p.cond == trueNode_ && p.env == env && p.origin->product->base == env) {
         for (const Seq& s : p.origin->product->parts) rec->parts.push_back(s);
@@ -135,8 +145,8 @@ Res Reducer::makeProduct(Res sa, Res sb, uint64_t flat, size_t pairs, const Orig
     }
     rec->parts.push_back(std::move(r).toSeq());
   };
-  addSide(std::move(sa));
-  addSide(std::move(sb));
+  addSide(std::move(sa), true);
+  addSide(std::move(sb), flattenRight);
   const OriginRec* o = origins_.make(OriginRec{orig->goal, orig->ruleLoc, orig->formLoc, rec});
   // The item's environment is the one its parts' pairs extend: what a later
   // cross product evaluates its other side under (the parts' own bindings

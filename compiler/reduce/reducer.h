@@ -229,6 +229,7 @@ private:
   // A product of the program, its outer condition c lowered: each part a
   // block of its own; dropped with its pairs if c is false or a part is empty.
   void finishProduct(const RawPair& it, NodeId c);
+  bool buildMerges(Product& pd, const OriginRec* orig);
   // The origin of a pair or product of the program: its goal's text and head.
   Origin originOf(const RawPair& p);
   // Each string field's table: its default first, then the strings its actions

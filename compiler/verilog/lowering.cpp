@@ -29,7 +29,11 @@ std::string ExprLowering::expressionWires() {
   for (size_t i = 0; i < dag_.size(); ++i) {
     NodeId x = static_cast<NodeId>(i);
     const Node& n = dag_.node(x);
-    if (wire_[i]) {
+    if (wire_[i] && n.op == Op::Chosen) {
+      // Assigned after the part's selector (ModuleWriter::blockSelector).
+      body += fmt::format("    wire {}{}{};  // a part's choice (its value or set bit), assigned at its merger unit\n",
+                          decl(n.type.width, n.type.isSigned, n.type.kind == VType::Bool), names_.expr, i);
+    } else if (wire_[i]) {
       std::string e = expr(x);
       if (n.type.kind == VType::Str) {
         body += fmt::format("    wire {}{}{} = {};  // {}, program-wide string id\n",
@@ -65,7 +69,18 @@ void ExprLowering::demand() {
     if (e.empty()) e.assign(fields().size(), 0);
     e[f] = 1;
   };
-  for (const Product& pd : p_.products) needValue(pd.cond);
+  for (const Product& pd : p_.products) {
+    needValue(pd.cond);
+    // A merger unit's leaves have wires whether or not its merge reads them
+    // (the writer assigns each); bits nothing reads go to the unused sink.
+    for (const Merge& m : pd.merges) {
+      needValue(m.out);
+      for (NodeId x : m.value)
+        if (x != kNoNode) needValue(x);
+      for (NodeId x : m.set)
+        if (x != kNoNode) needValue(x);
+    }
+  }
   for (const Pair& pr : p_.pairs) {
     needValue(pr.cond);
     for (size_t f = 0; f < pr.action.size(); ++f) {
@@ -245,7 +260,8 @@ std::string ExprLowering::expr(NodeId x) {
       if (n.type.kind == VType::Int) return ref(a[0]) + " ? " + B(1) + " : " + B(2);
       return ref(a[0]) + " ? " + ref(a[1]) + " : " + ref(a[2]);
     case Op::Const:
-    case Op::Input: break;
+    case Op::Input:
+    case Op::Chosen: break;
   }
   internal_ = fmt::format("no lowering for node {} ({})", x, opName(n.op));
   return "1'b0";

@@ -206,37 +206,32 @@ std::string ModuleWriter::selector() const {
 
 namespace {
 
-void setBelow(const Program& p, const Item& it, std::vector<char>& m) {
-  if (it.kind == Item::PairItem) {
-    for (size_t f = 0; f < m.size(); ++f) m[f] = m[f] || p.pairs[it.index].action[f] != kNoNode;
-    return;
-  }
-  for (const Block& b : p.products[it.index].parts)
-    for (const Item& k : b.items) setBelow(p, k, m);
-}
-
-void carry(const Program& p, const Block& b, const std::vector<char>& out, std::vector<std::vector<char>>& per) {
+// exact: the fields this block carries at their exact width for a merger unit
+// above it (no wrapped wire p<k>_<field> for them).
+void carry(const Program& p, const Block& b, const std::vector<char>& out, const std::vector<char>& exact,
+           std::vector<std::vector<char>>& per) {
   for (const Item& it : b.items) {
     if (it.kind == Item::PairItem) {
       per[it.index] = out;
       continue;
     }
-    for (const Block& part : p.products[it.index].parts) carry(p, part, fieldsSetIn(p, part), per);
+    const Product& pd = p.products[it.index];
+    std::vector<char> ex = exact;
+    for (const Merge& m : pd.merges) ex[m.field] = 1;
+    for (const Block& part : pd.parts) {
+      std::vector<char> o = fieldsSetIn(p, part);
+      for (size_t f = 0; f < o.size(); ++f) o[f] = o[f] && !ex[f];
+      carry(p, part, o, ex, per);
+    }
   }
 }
 
 }  // namespace
 
-std::vector<char> fieldsSetIn(const Program& p, const Block& b) {
-  std::vector<char> m(p.fields().size(), 0);
-  for (const Item& it : b.items) setBelow(p, it, m);
-  return m;
-}
-
 std::vector<std::vector<char>> carriedFields(const Program& p) {
   const std::vector<char> all(p.fields().size(), 1);
   std::vector<std::vector<char>> per(p.pairs.size(), all);
-  if (p.factored()) carry(p, p.top, all, per);
+  if (p.factored()) carry(p, p.top, all, std::vector<char>(p.fields().size(), 0), per);
   return per;
 }
 
@@ -246,12 +241,14 @@ std::string ModuleWriter::treeSelectors() {
       "    // A product's parts have selectors of their own, side by side, each over the fields it\n"
       "    // sets; the product applies when its condition and every part do ({}x<q>_valid, a\n"
       "    // balanced AND), and its action is the parts' chosen actions merged per field: the\n"
-      "    // first part whose chosen pair sets the field (the set bits after a part's fields).\n"
-      "    // Cost: the parts' selectors summed, one AND tree per product, a mux per extra setter.\n",
+      "    // first part whose chosen pair sets the field (the set bits after a part's fields),\n"
+      "    // or, for a field with a defmerge, a merger unit folding it over the parts' exact values.\n"
+      "    // Cost: the parts' selectors summed, one AND tree per product, a mux per extra setter,\n"
+      "    // a merge body per extra setter of a merged field.\n",
       p_.products.size(), p_.products.size() == 1 ? "" : "s", names_.sel);
   std::vector<size_t> all;
   for (size_t f = 0; f < fields().size(); ++f) all.push_back(f);
-  return s + blockSelector(p_.top, names_.sel, all, {});
+  return s + blockSelector(p_.top, names_.sel, all, {}, std::vector<int>(fields().size(), 0));
 }
 
 namespace {
@@ -270,13 +267,31 @@ std::string balancedAnd(const std::vector<std::string>& xs, size_t lo, size_t hi
 }  // namespace
 
 std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefix, const std::vector<size_t>& out,
-                                        const std::vector<size_t>& need) {
+                                        const std::vector<size_t>& need, const std::vector<int>& exactW) {
   const size_t nf = fields().size();
   std::string s;
   SelectorSpec spec;
   spec.kind = opts_.selector;
+  // A field of exactW[f] > 0 bits is carried as its exact value (two's
+  // complement, not yet stored modulo the field) for a merger unit above.
+  auto isBool = [&](size_t f) { return fields()[f].type.kind == VType::Bool; };
+  auto fw = [&](size_t f) { return exactW[f] ? exactW[f] : fieldPortWidth(p_, f); };
+  auto dflt = [&](size_t f) {
+    return exactW[f] && !isBool(f) ? constBits(fields()[f].dflt, exactW[f] - 1, 0) : defaultLit(f);
+  };
+  // Pair k's value of f as this block carries it.
+  auto pairValue = [&](size_t k, size_t f) {
+    if (!exactW[f]) return actionWire(k, f);
+    const NodeId a = p_.pairs[k].action[f];
+    if (a == kNoNode) return dflt(f);
+    return isBool(f) ? low_.ref(a) : low_.bits(a, exactW[f] - 1, 0);
+  };
+  // The merged value of f as this block carries it: exact, or stored (wrapped).
+  auto mergedValue = [&](NodeId x, size_t f) {
+    return isBool(f) ? low_.ref(x) : low_.bits(x, fw(f) - 1, 0);
+  };
   int width = static_cast<int>(need.size());
-  for (size_t f : out) width += fieldPortWidth(p_, f);
+  for (size_t f : out) width += fw(f);
   spec.width = width;
   spec.prefix = prefix;
   spec.dontCareDefault = &b != &p_.top;  // a part: its output is read only where it applies
@@ -286,14 +301,14 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
     for (size_t i = 0; i < parts.size(); ++i) c += (i ? ", " : "") + parts[i];
     return c + "}";
   };
-  std::vector<std::string> dflt;
-  for (size_t f : out) dflt.push_back(defaultLit(f));
-  for (size_t i = 0; i < need.size(); ++i) dflt.push_back("1'b0");
-  spec.dflt = concat(dflt);
+  std::vector<std::string> dflts;
+  for (size_t f : out) dflts.push_back(dflt(f));
+  for (size_t i = 0; i < need.size(); ++i) dflts.push_back("1'b0");
+  spec.dflt = concat(dflts);
   for (const Item& it : b.items) {
     if (it.kind == Item::PairItem) {
       std::vector<std::string> d;
-      for (size_t f : out) d.push_back(actionWire(it.index, f));
+      for (size_t f : out) d.push_back(pairValue(it.index, f));
       for (size_t f : need) d.push_back(p_.pairs[it.index].action[f] != kNoNode ? "1'b1" : "1'b0");
       spec.conds.push_back(condWire(it.index));
       spec.data.push_back(concat(d));
@@ -301,12 +316,19 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
     }
     // A product: each part's selector over the fields it may set, then the
     // merge. A part gives a set bit for a field where a later part may set it
-    // too (the merge asks whether this one did) or the block above asks.
+    // too (the merge asks whether this one did), the block above asks, or a
+    // merger unit folds it.
     const Product& pd = p_.products[it.index];
     const std::string q = fmt::format("{}x{}_", names_.sel, it.index);
     const size_t np = pd.parts.size();
     std::vector<std::vector<char>> sets;
     for (const Block& part : pd.parts) sets.push_back(fieldsSetIn(p_, part));
+    // The parts carry a merged field at its merger unit's operand width.
+    std::vector<int> partW = exactW;
+    for (const Merge& mg : pd.merges) {
+      for (NodeId v : mg.value)
+        if (v != kNoNode) partW[mg.field] = isBool(mg.field) ? 1 : dag_.node(v).type.width;
+    }
     std::vector<std::vector<size_t>> partOut(np), partNeed(np);
     for (size_t m = 0; m < np; ++m)
       for (size_t f = 0; f < nf; ++f) {
@@ -314,7 +336,9 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
         partOut[m].push_back(f);
         bool later = false;
         for (size_t o = m + 1; o < np && !later; ++o) later = sets[o][f];
-        if (later || std::find(need.begin(), need.end(), f) != need.end()) partNeed[m].push_back(f);
+        const Merge* mg = pd.mergeOf(f);
+        const bool folded = mg && mg->set[m] != kNoNode && !dag_.isConst(mg->set[m]);  // its set bit is a leaf
+        if (later || folded || std::find(need.begin(), need.end(), f) != need.end()) partNeed[m].push_back(f);
       }
     std::string where = "at " + sm_.format(pd.origin.formLoc);
     if (pd.origin.ruleLoc.valid()) where += ", rule at " + sm_.format(pd.origin.ruleLoc);
@@ -324,12 +348,12 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
       s += fmt::format("    // product {}, part {}: fields", it.index, m + 1);
       for (size_t f : partOut[m]) s += " " + names_.fields[f];
       s += "\n";
-      s += blockSelector(pd.parts[m], fmt::format("{}{}_", q, m + 1), partOut[m], partNeed[m]);
+      s += blockSelector(pd.parts[m], fmt::format("{}{}_", q, m + 1), partOut[m], partNeed[m], partW);
     }
     // The slices of a part's selected data: its fields in order, then its set bits.
     auto partWidth = [&](size_t m) {
       int w = static_cast<int>(partNeed[m].size());
-      for (size_t f : partOut[m]) w += fieldPortWidth(p_, f);
+      for (size_t f : partOut[m]) w += partW[f] ? partW[f] : fieldPortWidth(p_, f);
       return w;
     };
     auto slice = [&](size_t m, int hi, int w) {
@@ -341,9 +365,9 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
       int hi = partWidth(m) - 1;
       for (size_t g : partOut[m]) {
         if (g == f) break;
-        hi -= fieldPortWidth(p_, g);
+        hi -= partW[g] ? partW[g] : fieldPortWidth(p_, g);
       }
-      return slice(m, hi, fieldPortWidth(p_, f));
+      return slice(m, hi, partW[f] ? partW[f] : fieldPortWidth(p_, f));
     };
     auto setBit = [&](size_t m, size_t f) {
       const auto& pn = partNeed[m];
@@ -354,17 +378,39 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
     if (low_.ref(pd.cond) != "1'b1") valids.push_back(low_.ref(pd.cond));
     for (size_t m = 0; m < np; ++m) valids.push_back(fmt::format("{}{}_any", q, m + 1));
     s += fmt::format("    wire {}valid = {};\n", q, balancedAnd(valids, 0, valids.size()));
+    // Merger units: each setter part's chosen value and set bit into the
+    // leaves of the merge (declared with the expression wires).
+    for (const Merge& mg : pd.merges) {
+      s += fmt::format("    // merger unit of {}: the defmerge folded over the parts that set it\n",
+                       names_.fields[mg.field]);
+      for (size_t m = 0; m < np; ++m) {
+        if (mg.value[m] == kNoNode) continue;
+        // A part left with no pair that sets it (-O dropped them) gives the
+        // default, unset.
+        const bool sets_ = sets[m][mg.field];
+        const int lw = isBool(mg.field) ? 1 : dag_.node(mg.value[m]).type.width;
+        const std::string dv = isBool(mg.field) ? defaultLit(mg.field) : constBits(fields()[mg.field].dflt, lw - 1, 0);
+        if (low_.hasWire(mg.value[m]))
+          s += fmt::format("    assign {} = {};\n", low_.wireOf(mg.value[m]), sets_ ? fieldSlice(m, mg.field) : dv);
+        if (!dag_.isConst(mg.set[m]) && low_.hasWire(mg.set[m]))
+          s += fmt::format("    assign {} = {};\n", low_.wireOf(mg.set[m]), sets_ ? setBit(m, mg.field) : "1'b0");
+      }
+    }
     std::vector<std::string> d;
     for (size_t f : out) {
       const FieldDecl& fd = fields()[f];
-      const std::string ty =
-          decl(fieldPortWidth(p_, f), fd.type.kind == VType::Int && fd.type.isSigned, fd.type.kind == VType::Bool);
+      const std::string ty = exactW[f] ? decl(fw(f), false, isBool(f))
+                                       : decl(fieldPortWidth(p_, f), fd.type.kind == VType::Int && fd.type.isSigned,
+                                              isBool(f));
       std::vector<size_t> setters;
       for (size_t m = 0; m < np; ++m)
         if (sets[m][f]) setters.push_back(m);
       const std::string name = q + names_.fields[f];
-      if (setters.empty()) {
-        s += fmt::format("    wire {}{} = {};  // set by no part: the default\n", ty, name, defaultLit(f));
+      if (const Merge* mg = pd.mergeOf(f)) {
+        s += fmt::format("    wire {}{} = {};  // merged: {}\n", ty, name, mergedValue(mg->out, f),
+                         exactW[f] ? "exact, for the merger unit above" : "stored modulo the field");
+      } else if (setters.empty()) {
+        s += fmt::format("    wire {}{} = {};  // set by no part: the default\n", ty, name, dflt(f));
       } else if (setters.size() == 1) {
         s += fmt::format("    wire {}{} = {};  // set by part {} only\n", ty, name, fieldSlice(setters[0], f),
                          setters[0] + 1);

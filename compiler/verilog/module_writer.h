@@ -17,9 +17,6 @@ namespace gapps::vlog {
 // exists for them): every field in a flat program and at the top of the tree;
 // in a product's part, the fields some pair of that part may set.
 std::vector<std::vector<char>> carriedFields(const Program& p);
-// Per field: some pair of block b (at any depth of its products) sets it.
-// O(pairs below b x fields).
-std::vector<char> fieldsSetIn(const Program& p, const Block& b);
 
 class ModuleWriter {
 public:
@@ -50,9 +47,10 @@ private:
   // The wires of block b under `prefix`: the selectors of the products in it
   // (their parts first), then its own, ending in <prefix>any and <prefix>out,
   // whose data is the fields of `out` in order and then a set bit for each
-  // field of `need`.
+  // field of `need`. exactW[f] > 0: field f is carried at that width as its
+  // exact value (for a merger unit above), not stored modulo the field.
   std::string blockSelector(const Block& b, const std::string& prefix, const std::vector<size_t>& out,
-                            const std::vector<size_t>& need);
+                            const std::vector<size_t>& need, const std::vector<int>& exactW);
 
   const Program& p_;
   const ExprDag& dag_;

@@ -16,7 +16,10 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$cache/programs"
 progs=()
-for spec in factor:1:4 factor:2:4 factor:8:4 factor:11:2 bench-factor:6:6; do
+# The first three have merger units (defmerge fields set by several parts;
+# factor:164:1 a difference merge in a nested product) and small flat
+# circuits, for the proofs below.
+for spec in factor:164:1 factor:28:1 factor:11:2 bench-merge:2:2 factor:1:4 factor:18:3 bench-factor:6:6; do
   IFS=: read -r kind seed size <<<"$spec"
   prog="$cache/programs/${kind}_${seed}_$size.gapps"
   "$gen" --kind "$kind" --seed "$seed" --size "$size" -o "$prog"
@@ -38,7 +41,7 @@ done
 # Formal: factored = flat (the combinational core; the registered module is the
 # same registers around it) for every example and the generated programs whose
 # flat circuit is small.
-for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}"; do
+for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}" "${progs[2]}"; do
   rc=0
   "$gapps" equiv --flat --core-only "$prog" >"$tmp/equiv.log" 2>&1 || rc=$?
   if [ "$rc" != 0 ] || ! grep -q "core (combinational): proved equivalent" "$tmp/equiv.log"; then
@@ -59,6 +62,28 @@ else
   if [ "$rc" != 1 ] || ! grep -q "NOT equivalent" "$tmp/mut.log"; then
     fail "a mutated factored circuit was not refuted (exit $rc)"
     tail -20 "$tmp/mut.log" >&2
+  fi
+fi
+# And a mutated merger unit (the operands of factor:164:1's difference merge
+# swapped, b - a for a - b) is refuted too.
+"$gapps" emit "${progs[0]}" -o "$tmp/ma" >/dev/null 2>&1
+"$gapps" emit --no-factor "${progs[0]}" -o "$tmp/ml" >/dev/null 2>&1
+v=$(sed -nE 's/^\(module ([a-z_0-9]+)\).*/\1/p' "${progs[0]}")
+merged=$(sed -nE 's/^    wire signed \[7:0\] sel_x0_dif = (t[0-9]+);.*/\1/p' "$tmp/ma/$v.v")
+if [ -z "$merged" ]; then
+  fail "${progs[0]}: no merged dif wire to mutate"
+else
+  sed -E "s/^(    wire signed \[[0-9]+:0\] $merged = )(\{[^}]*\}|[^ ;]+) - (\{[^}]*\}|[^ ;]+);/\1\3 - \2;/" \
+    "$tmp/ma/$v.v" >"$tmp/mm.v"
+  if cmp -s "$tmp/mm.v" "$tmp/ma/$v.v"; then
+    fail "the merger mutation did not apply ($merged is not a difference)"
+  else
+    rc=0
+    "$gapps" equiv --core-only --verilog "$tmp/ml/$v.v" "$tmp/mm.v" >"$tmp/mm.log" 2>&1 || rc=$?
+    if [ "$rc" != 1 ] || ! grep -q "NOT equivalent" "$tmp/mm.log"; then
+      fail "a mutated merger unit was not refuted (exit $rc)"
+      tail -20 "$tmp/mm.log" >&2
+    fi
   fi
 fi
 finish

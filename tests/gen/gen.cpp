@@ -23,6 +23,7 @@ std::optional<Kind> parseKind(const std::string& s) {
   if (s == "bench-wide") return Kind::BenchWide;
   if (s == "factor") return Kind::Factor;
   if (s == "bench-factor") return Kind::BenchFactor;
+  if (s == "bench-merge") return Kind::BenchMerge;
   return std::nullopt;
 }
 
@@ -1247,6 +1248,7 @@ std::string generate(const Options& opts) {
     case Kind::BenchWide: return benchWide(rng, opts.size);
     case Kind::Factor: return randomFactor(opts.seed, opts.size);
     case Kind::BenchFactor: return benchFactor(opts.seed, opts.size);
+    case Kind::BenchMerge: return benchMerge(opts.seed, opts.size);
   }
   return "";
 }

@@ -37,9 +37,9 @@
 
 namespace gapps::gen {
 
-enum class Kind { Random, BenchRules, BenchDeep, BenchWide, Factor, BenchFactor };
+enum class Kind { Random, BenchRules, BenchDeep, BenchWide, Factor, BenchFactor, BenchMerge };
 
-// "random", "bench-rules", "bench-deep", "bench-wide", "factor", "bench-factor"; nullopt if unknown.
+// "random", "bench-rules", "bench-deep", "bench-wide", "factor", "bench-factor", "bench-merge"; nullopt if unknown.
 std::optional<Kind> parseKind(const std::string& s);
 
 struct Options {
@@ -55,6 +55,7 @@ std::string generate(const Options& o);
 // `m` independent goals of 4 alternatives each; factor, a seeded mix of every
 // case the factoring of an `and` must get right, coupled ones included.
 std::string benchFactor(uint64_t seed, int m);
+std::string benchMerge(uint64_t seed, int m);
 std::string randomFactor(uint64_t seed, int size);
 
 // ---- the model of a random program ------------------------------------------

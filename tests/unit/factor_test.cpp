@@ -187,5 +187,72 @@ TEST(Factor, ReducePrintsTheTreeAndFlatPrintsTheList) {
   EXPECT_NE(printProgram(listed, c->sources).find("6 pairs"), std::string::npos);
 }
 
+// Merger units (Product::Merge): a field with a `defmerge` and a mergeability
+// that is the constant true, set by several parts, is merged over the parts'
+// chosen values instead of expanding the product.
+const char* kMergeDecls =
+    "(module t) (declare-inputs (x (int 8)) (y (int 8)) (z (int 8)) (b bool))\n"
+    "(declare-action-vector (v (int 8)) (g (int 8)) (s string) (w bool))\n"
+    "(defmergeability v (a b) !1)\n(defmerge v (a b) (max -100 (min 100 (- a b))))\n"
+    "(defmergeability w (a b) !1)\n(defmerge w (a b) (xor a b))\n";
+
+// (if c1 (do F e1) (if c2 (do F e2) (do G k))): three alternatives, the last leaving F ⊥.
+std::string alts(const std::string& in, const std::string& f) {
+  return "(if (< " + in + " -10) (do " + f + " " + in + ") (if (< " + in + " 30) (do " + f + " (shr " + in +
+         " 1)) (do g 4)))";
+}
+
+TEST(Factor, MergedFieldsAreMergerUnitsWithTheFlatMeaning) {
+  // Two conjuncts: one product, one merger unit for v.
+  const std::string two = std::string(kMergeDecls) + "(top-goal (and " + alts("x", "v") + " " + alts("y", "v") + "))";
+  auto c = compile(two);
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  ASSERT_EQ(c->program->products.size(), 1u);
+  ASSERT_EQ(c->program->products[0].merges.size(), 1u);
+  EXPECT_EQ(c->program->products[0].merges[0].field, 0u);
+  EXPECT_NE(printProgram(*c->program, c->sources).find("merge v = "), std::string::npos);
+  expectSameMeaning(two, 3);
+  // Three, written flat: one product of three parts, the merge folded left.
+  const std::string three =
+      std::string(kMergeDecls) + "(top-goal (and " + alts("x", "v") + " " + alts("y", "v") + " " + alts("z", "v") + "))";
+  auto t = compile(three);
+  ASSERT_TRUE(t->ok()) << t->diags.render();
+  ASSERT_EQ(t->program->products.size(), 1u);
+  EXPECT_EQ(t->program->products[0].parts.size(), 3u);
+  expectSameMeaning(three, 4);
+  // Nested to the right: a - (b - c), which is not (a - b) - c, so the right
+  // side stays a product of its own inside the first.
+  const std::string right = std::string(kMergeDecls) + "(top-goal (and " + alts("x", "v") + " (and " + alts("y", "v") +
+                            " " + alts("z", "v") + ")))";
+  auto r = compile(right);
+  ASSERT_TRUE(r->ok()) << r->diags.render();
+  EXPECT_EQ(r->program->products.size(), 2u);
+  expectSameMeaning(right, 5);
+  // A bool merge, and a field merged by value only (no mergeability: the
+  // values must be one expression, then merged).
+  expectSameMeaning(std::string(kMergeDecls) +
+                        "(top-goal (and (if (< x 0) (do w b) (if (< x 50) (do w true) (do g 1))) "
+                        "(if (< y 0) (do w (< y -5)) (if b (do w false) (do g 2)))))",
+                    6);
+  const std::string same = std::string(kMergeDecls) +
+                           "(defmerge g (a b) (+ a b 1))\n(top-goal (and (if (< x 0) (do g 3) (if b (do g 3) (do v 1))) "
+                           "(if (< y 0) (do g 3) (if (< z 0) (do v 2) (do s \"q\")))))";
+  auto sm = compile(same);
+  ASSERT_TRUE(sm->ok()) << sm->diags.render();
+  EXPECT_TRUE(sm->program->factored());
+  expectSameMeaning(same, 7);
+}
+
+TEST(Factor, AStringMergeCouplesTheSides) {
+  const std::string text = std::string(kMergeDecls) +
+                           "(defmergeability s (a b) !1)\n(defmerge s (a b) (if (= a \"x\") b a))\n"
+                           "(top-goal (and (if (< x 0) (do s \"x\") (if b (do s \"y\") (do g 1))) "
+                           "(if (< y 0) (do s \"z\") (if (< z 0) (do s \"x\") (do g 2)))))";
+  auto c = compile(text);
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  EXPECT_FALSE(c->program->factored());
+  expectSameMeaning(text, 8);
+}
+
 }  // namespace
 }  // namespace gapps
