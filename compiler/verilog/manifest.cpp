@@ -131,6 +131,15 @@ ojson ManifestWriter::manifest() const {
       ojson parts = ojson::array();
       for (const Block& b : pd.parts) parts.push_back(block(b));
       j["parts"] = parts;
+      // Merger units: the field, and the wire of the product's merged value.
+      ojson merges = ojson::array();
+      for (const Merge& mg : pd.merges) {
+        ojson u;
+        u["field"] = p_.fields()[mg.field].name;
+        u["wire"] = fmt::format("{}x{}_{}", names_.sel, q, names_.fields[mg.field]);
+        merges.push_back(u);
+      }
+      j["merges"] = merges;
       prods.push_back(j);
     }
     m["products"] = prods;
