@@ -43,7 +43,7 @@ gapps_library(gapps_analysis
   PUBLIC gapps_ir ${Z3_LIB})
 target_include_directories(gapps_analysis PUBLIC ${Z3_INCLUDE_DIR})
 gapps_library(gapps_verilog
-  SOURCES verilog/verilog_names.cpp verilog/text.cpp verilog/lowering.cpp verilog/selector.cpp
+  SOURCES verilog/verilog_names.cpp verilog/text.cpp verilog/lowering.cpp verilog/selector.cpp verilog/arrival.cpp
     verilog/module_writer.cpp verilog/manifest.cpp verilog/verilog.cpp verilog/uart.cpp
   PUBLIC gapps_ir
   PRIVATE nlohmann_json::nlohmann_json)

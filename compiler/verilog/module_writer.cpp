@@ -251,6 +251,7 @@ std::string ModuleWriter::treeSelectors() {
       p_.products.size(), p_.products.size() == 1 ? "" : "s", names_.sel);
   std::vector<size_t> all;
   for (size_t f = 0; f < fields().size(); ++f) all.push_back(f);
+  arrivals_.emplace(p_, opts_.selector);
   return s + blockSelector(p_.top, names_.sel, all, {});
 }
 
@@ -393,6 +394,7 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
   }
   s += fmt::format("    // {}: the selector of {} items\n", prefix == names_.sel ? "the program" : prefix,
                    b.items.size());
+  arrivals_->annotate(b, spec);
   return s + SelectorWriter(std::move(spec)).text();
 }
 

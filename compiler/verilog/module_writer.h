@@ -4,10 +4,12 @@
 // the selector from SelectorWriter, every name from VerilogNames.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "support/source.h"
+#include "verilog/arrival.h"
 #include "verilog/lowering.h"
 #include "verilog/verilog.h"
 
@@ -61,6 +63,10 @@ private:
   const VerilogNames& names_;
   ExprLowering& low_;
   std::vector<std::vector<char>> carried_;  // carriedFields(p_)
+  // The estimated arrivals that shape a factored program's log selectors
+  // (treeSelectors makes it; a flat program's selector keeps the balanced tree:
+  // selector.cpp, "The shape by arrival", says why).
+  std::optional<ArrivalModel> arrivals_;
 };
 
 }  // namespace gapps::vlog
