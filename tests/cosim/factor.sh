@@ -4,7 +4,8 @@
 # bindings, and bench-factor) co-simulates against the evaluator of the FLAT
 # program (--flat-reference) with both selectors and 0 mismatches; and yosys
 # proves the factored core equal to the flat one (gapps equiv --flat) on every
-# example and on generated programs, and refutes a mutated copy.
+# example and on generated programs (factor:10:4 with selectors shaped by
+# arrival, verilog/selector.cpp), and refutes a mutated copy.
 # Usage: tests/cosim/factor.sh GAPPS CACHE_DIR GAPPS_GEN
 source "$(dirname "$0")/lib.sh"
 gapps=$1
@@ -16,7 +17,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$cache/programs"
 progs=()
-for spec in factor:1:4 factor:2:4 factor:8:4 factor:11:2 bench-factor:6:6; do
+for spec in factor:1:4 factor:2:4 factor:8:4 factor:11:2 bench-factor:6:6 factor:10:4; do
   IFS=: read -r kind seed size <<<"$spec"
   prog="$cache/programs/${kind}_${seed}_$size.gapps"
   "$gen" --kind "$kind" --seed "$seed" --size "$size" -o "$prog"
@@ -35,10 +36,14 @@ for spec in factor:1:4 factor:2:4 factor:8:4 factor:11:2 bench-factor:6:6; do
   fi
   expect_clean "$tmp/cosim.log" 20000 2
 done
+# factor:10:4 has selectors shaped by arrival (a product's late data nearer the
+# root), so the proof below covers that shape on a generated program too.
+"$gapps" emit "${progs[5]}" -o "$tmp/shaped" >/dev/null 2>&1
+grep -q "Shaped by arrival" "$tmp/shaped/"*.v || fail "factor:10:4: no selector shaped by arrival"
 # Formal: factored = flat (the combinational core; the registered module is the
 # same registers around it) for every example and the generated programs whose
 # flat circuit is small.
-for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}"; do
+for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}" "${progs[5]}"; do
   rc=0
   "$gapps" equiv --flat --core-only "$prog" >"$tmp/equiv.log" 2>&1 || rc=$?
   if [ "$rc" != 0 ] || ! grep -q "core (combinational): proved equivalent" "$tmp/equiv.log"; then
