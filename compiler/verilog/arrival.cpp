@@ -24,10 +24,11 @@
 //
 // What it is for: ranking the items of one selector by when they are ready, so
 // that selector.cpp can give the late ones shallower leaves. The absolute
-// figures are not yosys's: abc's adders are deeper alone (16 bits: + is 14
-// generic levels, < 11, min 12, abs 7, against 6, 6, 7, 6 here) and much
-// shallower in a chain, where their carries overlap (16 bits: (a + b) + c is 16
-// levels, not 28; yosys 0.23, `synth -flatten`, `ltp -noff`). So a chain of k
+// figures are not yosys's: abc's circuits are deeper alone (16-bit operands:
+// + is 14 generic levels, < 11, min 12, abs 7, against 7, 6, 7, 6 here) and
+// much shallower in a chain, where an adder's carries overlap the next one's
+// (16 bits: (a + b) + c is 16 levels, where two lone adders would be 28, and
+// 14 here; yosys 0.23, `synth -flatten`, `ltp -noff`). So a chain of k
 // additions counts k times an adder here; what matters is that it counts more
 // than one addition and less than a multiplication, and that a selector's mux
 // and OR are one level each, as in the unit-gate model. Cost: O(1) a node.

@@ -16,14 +16,32 @@
 // could have fewer and the early ones more. The tree by arrival is the greedy
 // alphabetic minimax merge: with t(leaf) = max(its condition's, its data's
 // arrival), repeatedly join the adjacent pair of subtrees whose max(t) is
-// smallest (the rightmost on a tie) into one node of t = max + 1. That greedy is
-// optimal for this cost (the unit test checks it against an exhaustive search);
-// the emitted tree is then timed exactly as it is wired (a node's data waits for
-// its left child's valid, the select of its mux) and used only where that
-// estimate of max(any, out) is smaller than the balanced tree's (or the
-// chain's), so a program whose pairs arrive alike keeps the balanced tree, and
-// no selector is estimated deeper than before. Either way the tree has N muxes
-// and N - 1 ORs: the shape costs no cells. Cost: O(N log N) to shape.
+// smallest (the rightmost on a tie) into one node of t = max + 1. For this
+// cost the greedy finds the optimum on every case the unit test tries against
+// an exhaustive search; the emitted tree is then timed exactly as it is wired
+// (a node's data waits for its left child's valid, the select of its mux) and
+// used only where that estimate of max(any, out) is smaller than the balanced
+// tree's (and, for N <= 3, than the chain's too), so a program whose pairs
+// arrive alike keeps the balanced tree, and no selector is estimated deeper
+// than before. Either way the tree has N muxes and N - 1 ORs: the shape costs
+// no cells. Cost: O(N log N) to shape.
+//
+// Where it applies: the selectors of a factored program, every block of its
+// tree (module_writer.cpp gives their specs arrivals); a flat program's
+// selector gets none and keeps the balanced tree. Measured (yosys 0.23,
+// `synth -flatten` cells / `ltp -noff` depth; synth_ice40 SB_LUT4 / LUT depth):
+// diff_drive's factored core went from 1405 / 63 (550 / 18) to 1389 / 61
+// (538 / 17), its flat core being 1465 / 62 (579 / 17); of the programs of
+// `gapps-gen --kind factor --size 4 --seed 1..40`, the 9 with a shaped
+// selector got 1 to 8 cells smaller, 8 of them 1 to 3 levels shallower and one
+// as deep as before. Shaping flat selectors as well was measured and not kept:
+// it made command_follower 315 / 25 -> 292 / 23 and diff_drive's flat core
+// 1410 / 60, but hammer_saw 378 -> 380 cells and 167 / 9 -> 183 / 10 on iCE40
+// (its pairs arrive nearly alike: the estimate's one level was not there, and
+// the irregular tree packed worse), and it would leave diff_drive's factored
+// core a level deeper than its flat one: a product's late data crosses two
+// selectors, its part's and its parent's, at least 3 muxes where a flat
+// program's late pair can have 2.
 #include "verilog/selector.h"
 
 #include <fmt/format.h>
