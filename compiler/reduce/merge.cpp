@@ -1,11 +1,15 @@
 // Conjunction in the reduction: eval (and A B) by the conjunctive rules or as
 // the cross product of the pairs of A and B, each pair's actions merged field
 // by field by the mergeability test and the merge function of each field set
-// on both sides (reducer.h). combine is in this file with its one caller,
-// evalAnd, so that it is inlined into the loop over the product.
+// on both sides (reducer.h). The steps of a binary `and` (conjRules, conjoin,
+// crossFlat, crossPerEnv) are functions of their own because a chain of
+// conjuncts (product.cpp, evalChain) takes them one conjunct at a time.
+// combine is in this file with the cross products, so that it is inlined
+// into their loops.
 #include <algorithm>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include <absl/container/flat_hash_map.h>
 
@@ -16,29 +20,10 @@ namespace gapps::reduction {
 Res Reducer::evalAnd(const Goal* g, Env env) {
   const Goal* A = g->kids[0];
   const Goal* B = g->kids[1];
-  if (!mod_.conjRules.empty() && A->isAchMaint() && B->isAchMaint()) {
-    ResBuilder out;
-    bool any = false;
-    // The goal a conjunctive rule is applied to, as a term (for the memo of
-    // origins, the chain of goals and messages): made once, when a rule matches.
-    const Term* goal = nullptr;
-    for (const GoalRule& r : mod_.conjRules) {
-      for (int order = 0; order < 2; ++order) {
-        const Term* x = order == 0 ? A->term : B->term;
-        const Term* y = order == 0 ? B->term : A->term;
-        int base = terms_.freshVars(r.nvars);
-        Env e = env;
-        if (!matchHead(r.heads[0], x, base, e) || !matchHead(r.heads[1], y, base, e)) continue;
-        any = true;
-        if (!goal) goal = mk({andSym_, A->term, B->term}, g->loc);
-        Res p = applyRule(r, goal, base, e, env);
-        checkSize(out.size + p.size(), g);
-        out.add(std::move(p));
-        break;  // each rule at most once
-      }
-    }
-    if (any) return out.done();
-  }
+  // A left-folded chain of three or more conjuncts: grouped by coupling (product.cpp).
+  if (opts_.factor && mod_.fields.size() <= 64 && A->form == GoalForm::And) return evalChain(g, env);
+  Res out;
+  if (conjRules(g, env, &out)) return out;
   const OriginRec* orig = origin(g->loc);
   if (opts_.factor && mod_.fields.size() <= 64 && !sharesVars(A, B, env)) {
     // Neither side reads a variable the other may bind: B is one program
@@ -47,37 +32,84 @@ Res Reducer::evalAnd(const Goal* g, Env env) {
     if (sa.size() == 0) return {};  // as the cross product: B is never reduced
     Res sb = eval(B, env);
     if (sb.size() == 0) return {};
-    // Kept only where it is smaller: a product whose sides have one pair
-    // each (or 2 and 2) is no fewer pairs than its expansion, and a flat pair
-    // is the cheaper circuit (one AND, no merge).
-    uint64_t fa, fb;
-    size_t na, nb;
-    counts(view(conds_, sa), &fa, &na);
-    counts(view(conds_, sb), &fb, &nb);
-    const unsigned __int128 flat = static_cast<unsigned __int128>(fa) * fb;
-    if (flat > na + nb && independent(view(conds_, sa), view(conds_, sb))) {
-      checkSize(na + nb, g);
-      return makeProduct(std::move(sa), std::move(sb), flat >= UINT64_MAX ? UINT64_MAX : static_cast<uint64_t>(flat),
-                         na + nb, orig, env, g);
-    }
-    // Coupled by a field, or no smaller: the cross product of the expanded
-    // sides, each pair with both sides' bindings (B's made on top of env,
-    // moved onto A's).
-    const Pairs xa = expandAll(std::move(sa));
-    const Pairs xb = expandAll(std::move(sb));
-    Pairs out;
-    out.reserve(std::min<size_t>(xa.size() * xb.size(), 4096));
-    for (const RawPair& p : xa)
-      for (const RawPair& q : xb) {
-        RawPair r;
-        if (!combine(p, q, orig, r)) continue;
-        r.env = rebase(q.env, env, p.env);
-        checkSize(out.size() + 1, g);
-        out.push_back(r);
-      }
-    return Res{std::move(out), nullptr};
+    return conjoin(std::move(sa), std::move(sb), orig, env, g);
   }
-  Res sa = flatten(eval(A, env));  // pa points into it
+  return crossPerEnv(eval(A, env), B, orig, g, nullptr);
+}
+
+bool Reducer::conjRules(const Goal* g, Env env, Res* res) {
+  const Goal* A = g->kids[0];
+  const Goal* B = g->kids[1];
+  if (mod_.conjRules.empty() || !A->isAchMaint() || !B->isAchMaint()) return false;
+  ResBuilder out;
+  bool any = false;
+  // The goal a conjunctive rule is applied to, as a term (for the memo of
+  // origins, the chain of goals and messages): made once, when a rule matches.
+  const Term* goal = nullptr;
+  for (const GoalRule& r : mod_.conjRules) {
+    for (int order = 0; order < 2; ++order) {
+      const Term* x = order == 0 ? A->term : B->term;
+      const Term* y = order == 0 ? B->term : A->term;
+      int base = terms_.freshVars(r.nvars);
+      Env e = env;
+      if (!matchHead(r.heads[0], x, base, e) || !matchHead(r.heads[1], y, base, e)) continue;
+      any = true;
+      if (!goal) goal = mk({andSym_, A->term, B->term}, g->loc);
+      Res p = applyRule(r, goal, base, e, env);
+      checkSize(out.size + p.size(), g);
+      out.add(std::move(p));
+      break;  // each rule at most once
+    }
+  }
+  if (any) *res = out.done();
+  return any;
+}
+
+bool Reducer::smaller(PairSpan a, PairSpan b, uint64_t* flat, size_t* pairs) {
+  // Kept only where it is smaller: a product whose sides have one pair
+  // each (or 2 and 2) is no fewer pairs than its expansion, and a flat pair
+  // is the cheaper circuit (one AND, no merge).
+  uint64_t fa, fb;
+  size_t na, nb;
+  counts(a, &fa, &na);
+  counts(b, &fb, &nb);
+  const unsigned __int128 f = static_cast<unsigned __int128>(fa) * fb;
+  *flat = f >= UINT64_MAX ? UINT64_MAX : static_cast<uint64_t>(f);
+  *pairs = na + nb;
+  return f > na + nb;
+}
+
+Res Reducer::conjoin(Res sa, Res sb, const OriginRec* orig, Env env, const Goal* g) {
+  uint64_t flat;
+  size_t pairs;
+  if (smaller(view(conds_, sa), view(conds_, sb), &flat, &pairs) && independent(view(conds_, sa), view(conds_, sb))) {
+    checkSize(pairs, g);
+    return makeProduct(std::move(sa), std::move(sb), flat, pairs, orig, env, g);
+  }
+  return crossFlat(std::move(sa), std::move(sb), orig, env, g);
+}
+
+Res Reducer::crossFlat(Res sa, Res sb, const OriginRec* orig, Env env, const Goal* g) {
+  // Coupled by a field, or no smaller: the cross product of the expanded
+  // sides, each pair with both sides' bindings (B's made on top of env,
+  // moved onto A's).
+  const Pairs xa = expandAll(std::move(sa));
+  const Pairs xb = expandAll(std::move(sb));
+  Pairs out;
+  out.reserve(std::min<size_t>(xa.size() * xb.size(), 4096));
+  for (const RawPair& p : xa)
+    for (const RawPair& q : xb) {
+      RawPair r;
+      if (!combine(p, q, orig, r)) continue;
+      r.env = rebase(q.env, env, p.env);
+      checkSize(out.size() + 1, g);
+      out.push_back(r);
+    }
+  return Res{std::move(out), nullptr};
+}
+
+Res Reducer::crossPerEnv(Res a, const Goal* B, const OriginRec* orig, const Goal* g, std::vector<Res>* evals) {
+  Res sa = flatten(std::move(a));  // pa points into it
   const PairSpan pa = view(conds_, sa);
   Pairs out;
   // B is evaluated once per distinct binding environment of A's pairs. Most
@@ -87,6 +119,7 @@ Res Reducer::evalAnd(const Goal* g, Env env) {
   PairSpan pb0;
   Env e0 = nullptr;
   absl::flat_hash_map<Env, Pairs> byEnv;  // the environments after the first
+  std::vector<Env> later;                 // their order of first use, kept only for evals
   for (const RawPair& p : pa) {
     PairSpan pb;  // valid until the next emplace (a flat map moves its values)
     if (!b0) {
@@ -98,7 +131,10 @@ Res Reducer::evalAnd(const Goal* g, Env env) {
       pb = pb0;
     } else {
       auto it = byEnv.find(p.env);
-      if (it == byEnv.end()) it = byEnv.emplace(p.env, expandAll(eval(B, p.env))).first;
+      if (it == byEnv.end()) {
+        it = byEnv.emplace(p.env, expandAll(eval(B, p.env))).first;
+        if (evals) later.push_back(p.env);
+      }
       pb = {it->second.data(), it->second.size()};
     }
     for (const RawPair& q : pb) {
@@ -107,6 +143,13 @@ Res Reducer::evalAnd(const Goal* g, Env env) {
       checkSize(out.size() + 1, g);
       out.push_back(std::move(r));
     }
+  }
+  if (evals) {
+    // B's programs in the order they were made (the caller lowers their values
+    // in this order: deterministic ids in the DAG).
+    evals->clear();
+    if (b0) evals->push_back(std::move(*b0));
+    for (Env e : later) evals->push_back(Res{std::move(byEnv[e]), nullptr});
   }
   return Res{std::move(out), nullptr};
 }

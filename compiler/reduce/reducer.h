@@ -131,6 +131,23 @@ private:
   // ---- conjunction and merging (merge.cpp) ----------------------------------
 
   Res evalAnd(const Goal* g, Env env);
+  // The conjunctive rules that match the binary `and` g = (and A B), A and B
+  // ach/maint goals, in the goal's order and reversed: false if none does,
+  // else *out is the union of their bodies.
+  bool conjRules(const Goal* g, Env env, Res* out);
+  // The steps of an `and` once its operands' programs are known, each as
+  // evalAnd has always taken it: conjoin keeps a product where the sides are
+  // independent and it is smaller (else crossFlat); crossFlat is the cross
+  // product of both sides expanded (B evaluated under env); crossPerEnv
+  // evaluates B under each distinct environment of A's pairs (B reads a
+  // variable A may bind), and with evals not null leaves there B's programs
+  // in the order they were made.
+  Res conjoin(Res sa, Res sb, const OriginRec* orig, Env env, const Goal* g);
+  Res crossFlat(Res sa, Res sb, const OriginRec* orig, Env env, const Goal* g);
+  Res crossPerEnv(Res sa, const Goal* B, const OriginRec* orig, const Goal* g, std::vector<Res>* evals);
+  // The counts of a product of a and b (its expansion's pairs, saturating, and
+  // its own); true if it has fewer pairs than its expansion.
+  bool smaller(PairSpan a, PairSpan b, uint64_t* flat, size_t* pairs);
 
   // One pair of a cross product; false if it is unmergeable at compile time.
   inline bool combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r);
@@ -172,6 +189,26 @@ private:
   // constant true, and no merge function): the product may stay a product.
   bool independent(PairSpan a, PairSpan b);
   bool sameValue(PairSpan ps, size_t f, NodeId* val);
+  // An n-ary `and`, (and (and G0 G1) .. Gn-1) folded left, n >= 3, its
+  // coupled conjuncts grouped and the groups kept as the parts of one product
+  // (product.cpp, the comment there).
+  struct Chain;
+  struct ChainGroup;
+  Res evalChain(const Goal* g, Env env);
+  // Conjunct k evaluated under the chain's environment, once: false if its program is empty.
+  bool chainOwn(Chain& c, size_t k);
+  // acc, the program of ms[0 .. from), conjoined with ms[from ..] one at a
+  // time in their order, each step evalAnd's: empty once any step is.
+  Res chainFold(Chain& c, Res acc, const std::vector<uint32_t>& ms, size_t from);
+  // Conjunct k joins the groups it is coupled with (by a variable, or by a
+  // field: independent()), and the groups the result is then coupled with, in
+  // one group folded in written order; false if its program is empty.
+  bool chainJoin(Chain& c, std::vector<ChainGroup>& groups, size_t k);
+  // Groups coupled with the program ps by a field.
+  std::vector<size_t> coupledGroups(std::vector<ChainGroup>& groups, PairSpan ps, const std::vector<size_t>& skip);
+  // The order of the groups moves no conjunct past another with which it may
+  // set a field to different values, or one with a merge function.
+  bool chainOrderKeepsValues(Chain& c, const std::vector<ChainGroup>& groups);
   // The product of sa and sb (flat: its expansion's pairs, pairs: its own).
   Res makeProduct(Res sa, Res sb, uint64_t flat, size_t pairs, const OriginRec* orig, Env env, const Goal* g);
   // The pairs of ps's expansion (saturating) and its factored pairs.
