@@ -493,14 +493,19 @@ Res Reducer::evalChain(const Goal* g, Env env) {
       groups.push_back({{static_cast<uint32_t>(k)}, c.vars[k], share(c.own[k]), setOf(view(conds_, c.own[k]))});
       continue;
     }
-    if (small && groups.size() >= 2 && coupledGroups(groups, view(conds_, sb), {}).size() < groups.size()) {
-      regrouped = c.record = true;
-      if (!chainJoin(c, groups, k)) return {};
-      continue;
-    }
-    // Fields apart and no smaller: crossed, as evalAnd does, but still a group
-    // of its own (a later conjunct may couple with one group and not another).
+    // Coupled with some groups and not others (the fields of none: nothing to test).
     const bool apart = (setOf(view(conds_, acc)) & setOf(view(conds_, sb))) == 0;
+    if (!apart && groups.size() >= 2) {
+      const size_t coupled = coupledGroups(groups, view(conds_, sb), {}).size();
+      if (coupled > 0 && coupled < groups.size()) {
+        regrouped = c.record = true;
+        if (!chainJoin(c, groups, k)) return {};
+        continue;
+      }
+    }
+    // Crossed, as evalAnd does: coupled with every group, or no smaller; in
+    // the second case, with its fields apart, still a group of its own (a
+    // later conjunct may couple with one group and not another).
     acc = crossFlat(std::move(acc), std::move(sb), orig, env, c.ands[k]);
     if (acc.size() == 0) return {};
     if (apart)

@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Independent conjunctions: the factored circuit of programs with products
 # (gapps-gen --kind factor, a mix that includes coupled fields and shared
-# bindings, and bench-factor) co-simulates against the evaluator of the FLAT
-# program (--flat-reference) with both selectors and 0 mismatches; and yosys
-# proves the factored core equal to the flat one (gapps equiv --flat) on every
-# example and on generated programs, and refutes a mutated copy.
+# bindings, and bench-factor; factor:15:4 and factor:18:4 are chains whose
+# coupled goals are not neighbours, grouped by the reducer: a ?n bound first
+# and read last, and at 15 also `clash` set by the first and the last goal,
+# the goals between them a part of their own) co-simulates against the
+# evaluator of the FLAT program (--flat-reference) with both selectors and 0
+# mismatches; and yosys proves the factored core equal to the flat one (gapps
+# equiv --flat) on every example and on generated programs, and refutes a
+# mutated copy.
 # Usage: tests/cosim/factor.sh GAPPS CACHE_DIR GAPPS_GEN
 source "$(dirname "$0")/lib.sh"
 gapps=$1
@@ -16,7 +20,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$cache/programs"
 progs=()
-for spec in factor:1:4 factor:2:4 factor:8:4 factor:11:2 bench-factor:6:6; do
+for spec in factor:1:4 factor:2:4 factor:8:4 factor:11:2 factor:15:4 factor:18:4 bench-factor:6:6; do
   IFS=: read -r kind seed size <<<"$spec"
   prog="$cache/programs/${kind}_${seed}_$size.gapps"
   "$gen" --kind "$kind" --seed "$seed" --size "$size" -o "$prog"
@@ -38,7 +42,7 @@ done
 # Formal: factored = flat (the combinational core; the registered module is the
 # same registers around it) for every example and the generated programs whose
 # flat circuit is small.
-for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}"; do
+for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}" "${progs[4]}" "${progs[5]}"; do
   rc=0
   "$gapps" equiv --flat --core-only "$prog" >"$tmp/equiv.log" 2>&1 || rc=$?
   if [ "$rc" != 0 ] || ! grep -q "core (combinational): proved equivalent" "$tmp/equiv.log"; then

@@ -9,7 +9,8 @@
 //     merge (kept flat); a field set by both with different values (coupled: an
 //     unmergeable combination is dropped, or a run-time mergeability test); a
 //     compile-time variable bound on one side and read on the other (coupled);
-//     and products inside `or`, `if`, `prio` and `not`.
+//     coupled conjuncts that are not neighbours in a chain, others between
+//     them (by `clash`, by ?n); and products inside `or`, `if`, `prio` and `not`.
 // Cost: linear in the program's text.
 #include <sstream>
 #include <string>
@@ -104,12 +105,23 @@ std::string randomFactor(uint64_t seed, int size) {
   // A shared compile-time variable (coupled) in some programs: (ach (num ?n))
   // twice, the first binding ?n for the second.
   const bool shared = d.between(0, 2) == 0;
+  const int form = d.between(0, 4);
+  // Chains whose coupled conjuncts are not neighbours (the reducer groups
+  // them, product.cpp): the first and the last goal also set `clash`, and
+  // the binding of ?n stands first, its use last, the goals between them.
+  const bool bridge = m >= 3 && d.between(0, 2) == 0;
+  const bool spread = shared && d.between(0, 1) == 0;
+  if (bridge) {
+    goals.front() = "(and " + goals.front() + " (if (< x0 -20) (do clash 1) (do clash (+ x0 1))))";
+    goals.back() = "(and " + goals.back() + " (if b0 (do clash 1) (do clash 2)))";
+  }
   std::string top = "(and";
+  if (spread) top += " (ach (num ?n))";
   for (const std::string& g : goals) top += " " + g;
-  if (shared) top += " (ach (num ?n)) (if (< x0 10) (ach (num ?n)))";
+  if (shared) top += spread ? " (if (< x0 10) (ach (num ?n)))" : " (ach (num ?n)) (if (< x0 10) (ach (num ?n)))";
   top += ")";
   // The conjunction inside another form, now and then.
-  switch (d.between(0, 4)) {
+  switch (form) {
     case 0: top = "(prio (if (< x1 60) " + top + ") (do f0 5))"; break;
     case 1: top = "(or (if b0 (do f1 9)) " + top + ")"; break;
     case 2: top = "(not (not " + top + "))"; break;

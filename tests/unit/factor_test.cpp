@@ -173,6 +173,122 @@ TEST(Factor, CoupledConjunctionsStayFlat) {
                     7);
 }
 
+// (and A B C) with A and C coupled and B independent of both: grouped as the
+// product [A x C, B] (product.cpp, evalChain), not expanded to |A| x |B| x |C|.
+const char* kChainDecls =
+    "(module t) (declare-inputs (x (int 8)) (y (int 8)) (z (int 8)) (b bool))\n"
+    "(declare-action-vector (f (int 8)) (g (int 8)) (h (int 8)) (any (int 8)))\n"
+    "(defmergeability any (a b) !1)\n"
+    "(defgoalr (ach (a)) (if (< x 0) (do f 1) (if (< x 50) (do f 2) (do f 3))))\n"
+    "(defgoalr (ach (b)) (if (< y 0) (do g 1) (if (< y 50) (do g 2) (do g 3))))\n"
+    "(defgoalr (ach (c)) (if (< z 0) (do f 1) (if (< z 50) (and (do f 2) (do h 1)) (do h 3))))\n";
+
+// The parts of the program's one product, each as its number of items.
+std::vector<size_t> partSizes(const Program& p) {
+  std::vector<size_t> out;
+  if (p.products.size() != 1) return out;
+  for (const Block& b : p.products[0].parts) out.push_back(b.items.size());
+  return out;
+}
+
+// The pairs of the factored reduction of `text` and of its flat one, as text
+// (their conditions and actions): the same list where the chain is kept in its
+// written order.
+void expectPairsAsFlat(const std::string& text) {
+  auto fa = compile(text);
+  auto fl = compile(text, flatOptions());
+  ASSERT_TRUE(fa->ok() && fl->ok()) << fa->diags.render() << fl->diags.render();
+  EXPECT_FALSE(fa->program->factored());
+  EXPECT_EQ(testing::pairs(*fa), testing::pairs(*fl));
+}
+
+TEST(Factor, ChainGroupsCoupledConjunctsAndKeepsTheRestFactored) {
+  // Coupled by a field with different values: A's f against C's f (an
+  // unmergeable combination is dropped). A x C keeps 5 of its 9 pairs.
+  const std::string byField = std::string(kChainDecls) + "(top-goal (and (ach (a)) (ach (b)) (ach (c))))";
+  auto c = compile(byField);
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  EXPECT_EQ(partSizes(*c->program), (std::vector<size_t>{5, 3}));
+  expectSameMeaning(byField, 21);
+  // Coupled by a variable: C reads the ?k that A binds (2 x 2 pairs for each ?k).
+  const std::string byVar = std::string(kChainDecls) +
+                            "(defgoalr (ach (n 1)) (if (< x 0) (do f 1) (do f 2)))\n"
+                            "(defgoalr (ach (n 2)) (if (< x 10) (do f 3) (do f 4)))\n"
+                            "(defgoalr (ach (m 1)) (if b (do h 1) (do h 5)))\n"
+                            "(defgoalr (ach (m 2)) (if b (do h 3) (do h 6)))\n"
+                            "(top-goal (and (ach (n ?k)) (ach (b)) (ach (m ?k))))";
+  auto d = compile(byVar);
+  ASSERT_TRUE(d->ok()) << d->diags.render();
+  EXPECT_EQ(partSizes(*d->program), (std::vector<size_t>{8, 3}));
+  expectSameMeaning(byVar, 22);
+  // A fourth conjunct coupled with B alone (by g): [A x C, B x D], B x D the
+  // 2 of its 9 pairs whose values of g agree.
+  const std::string two = std::string(kChainDecls) +
+                          "(top-goal (and (ach (a)) (ach (b)) (ach (c)) (if b (do g 1) (if (< y 9) (do g 2) (do g 4)))))";
+  auto e = compile(two);
+  ASSERT_TRUE(e->ok()) << e->diags.render();
+  EXPECT_EQ(partSizes(*e->program), (std::vector<size_t>{5, 2}));
+  expectSameMeaning(two, 23);
+  // A conjunct that joins its variable's group and so couples with another:
+  // (ach (mg ?k)) reads A's ?k and sets g as B does, so A, B and it are one
+  // group, and E (between them, independent) the other part.
+  const std::string closure = std::string(kChainDecls) +
+                              "(defgoalr (ach (n 1)) (if (< x 0) (do f 1) (do f 2)))\n"
+                              "(defgoalr (ach (n 2)) (if (< x 10) (do f 3) (do f 4)))\n"
+                              "(defgoalr (ach (mg 1)) (if b (do g 1) (do g 2)))\n"
+                              "(defgoalr (ach (mg 2)) (if b (do g 3) (do g 5)))\n"
+                              "(top-goal (and (ach (n ?k)) (if (< z 0) (do h 1) (if (< z 50) (do h 2) (do h 3)))"
+                              " (ach (b)) (ach (mg ?k))))";
+  auto f = compile(closure);
+  ASSERT_TRUE(f->ok()) << f->diags.render();
+  EXPECT_EQ(partSizes(*f->program), (std::vector<size_t>{6, 3}));
+  expectSameMeaning(closure, 28);
+  // The flat list of a regrouped product is in its parts' order: the
+  // evaluator's flat index is that list's (expectSameMeaning), not the
+  // written order's, and the outputs are the same.
+  Program listed;
+  std::string why;
+  ASSERT_TRUE(flattenProgram(*c->program, 1000, &listed, &why));
+  EXPECT_EQ(listed.pairs.size(), 15u);
+}
+
+TEST(Factor, ChainKeepsItsWrittenOrderWhereAMoveWouldChangeAValue) {
+  // B and C both set `any` (mergeability true: the first value wins): in the
+  // order [A x C, B] C's 5 would stand before B's 4, so the chain stays as written.
+  const std::string clash = std::string(kChainDecls) +
+                            "(top-goal (and (ach (a)) (and (do any 4) (ach (b))) (and (do any 5) (ach (c)))))";
+  expectPairsAsFlat(clash);
+  expectSameMeaning(clash, 24);
+  // One value on both: the move changes nothing, and the chain is grouped.
+  const std::string same = std::string(kChainDecls) +
+                           "(top-goal (and (ach (a)) (and (do any 4) (ach (b))) (and (do any 4) (ach (c)))))";
+  auto c = compile(same);
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  EXPECT_EQ(partSizes(*c->program), (std::vector<size_t>{5, 3}));
+  expectSameMeaning(same, 25);
+}
+
+TEST(Factor, ChainWithAConjunctiveRuleIsReducedAsWritten) {
+  // A rule for (and (ach (a)) (ach (b))) matches the chain's first `and`: its
+  // body replaces it, and the chain is conjoined in written order as before
+  // (grouping (ach (a)) with (ach (c)) would lose the rule's pairs).
+  const std::string rule = "(defgoalr (and (ach (a)) (ach (b))) (and (ach (a)) (if b (do g 7) (ach (b)))))\n";
+  const std::string matched = std::string(kChainDecls) + rule + "(top-goal (and (ach (a)) (ach (b)) (ach (c))))";
+  expectPairsAsFlat(matched);
+  expectSameMeaning(matched, 26);
+  auto c = compile(matched);
+  ASSERT_TRUE(c->ok());
+  EXPECT_EQ(c->program->pairs.size(), 20u);  // (3 x 4) x 3 pairs, less the unmergeable ones
+  // A conjunctive rule that matches no `and` of the chain: grouped.
+  const std::string other = std::string(kChainDecls) +
+                            "(defgoalr (and (ach (a)) (ach (q))) (do g 7))\n"
+                            "(top-goal (and (ach (a)) (ach (b)) (ach (c))))";
+  auto d = compile(other);
+  ASSERT_TRUE(d->ok()) << d->diags.render();
+  EXPECT_EQ(partSizes(*d->program), (std::vector<size_t>{5, 3}));
+  expectSameMeaning(other, 27);
+}
+
 TEST(Factor, ReducePrintsTheTreeAndFlatPrintsTheList) {
   auto c = compile(std::string(kDecls) +
                    "(top-goal (and (if (< x 0) (do f 1) (do f 2)) (if (< y 0) (do g 1) (if b (do g 2) (do g 3)))))");
