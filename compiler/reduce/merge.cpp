@@ -65,20 +65,6 @@ bool Reducer::conjRules(const Goal* g, Env env, Res* res) {
   return any;
 }
 
-bool Reducer::smaller(PairSpan a, PairSpan b, uint64_t* flat, size_t* pairs) {
-  // Kept only where it is smaller: a product whose sides have one pair
-  // each (or 2 and 2) is no fewer pairs than its expansion, and a flat pair
-  // is the cheaper circuit (one AND, no merge).
-  uint64_t fa, fb;
-  size_t na, nb;
-  counts(a, &fa, &na);
-  counts(b, &fb, &nb);
-  const unsigned __int128 f = static_cast<unsigned __int128>(fa) * fb;
-  *flat = f >= UINT64_MAX ? UINT64_MAX : static_cast<uint64_t>(f);
-  *pairs = na + nb;
-  return f > na + nb;
-}
-
 Res Reducer::conjoin(Res sa, Res sb, const OriginRec* orig, Env env, const Goal* g) {
   uint64_t flat;
   size_t pairs;
@@ -93,10 +79,11 @@ Res Reducer::crossFlat(Res sa, Res sb, const OriginRec* orig, Env env, const Goa
   // Coupled by a field, or no smaller: the cross product of the expanded
   // sides, each pair with both sides' bindings (B's made on top of env,
   // moved onto A's).
-  const Pairs xa = expandAll(std::move(sa));
-  const Pairs xb = expandAll(std::move(sb));
+  // Viewed in place where neither has a product (a sequence is not copied).
+  const PairSpan xa = expandedView(sa);
+  const PairSpan xb = expandedView(sb);
   Pairs out;
-  out.reserve(std::min<size_t>(xa.size() * xb.size(), 4096));
+  out.reserve(std::min<size_t>(xa.n * xb.n, 4096));
   for (const RawPair& p : xa)
     for (const RawPair& q : xb) {
       RawPair r;
@@ -152,6 +139,13 @@ Res Reducer::crossPerEnv(Res a, const Goal* B, const OriginRec* orig, const Goal
     for (Env e : later) evals->push_back(Res{std::move(byEnv[e]), nullptr});
   }
   return Res{std::move(out), nullptr};
+}
+
+PairSpan Reducer::expandedView(Res& r) {
+  const PairSpan ps = view(conds_, r);
+  if (std::none_of(ps.begin(), ps.end(), [](const RawPair& p) { return isProduct(p); })) return ps;
+  r = Res{expandAll(std::move(r)), nullptr};
+  return view(conds_, r);
 }
 
 // A result with its products expanded: itself (no copy) when it has none.

@@ -48,10 +48,9 @@ Pairs materialize(Conditions& conds, const Seq& s) {
   return out;
 }
 
-PairSpan view(Conditions& conds, Res& r) {
-  if (r.seq && r.seq->kind != SeqNode::Leaf) r = Res{materialize(conds, r.seq), nullptr};
-  if (!r.seq) return {r.pairs.data(), r.pairs.size()};
-  return {r.seq->leafPairs(), r.seq->size};
+PairSpan viewMaterialized(Conditions& conds, Res& r) {
+  r = Res{materialize(conds, r.seq), nullptr};
+  return {r.pairs.data(), r.pairs.size()};
 }
 
 }  // namespace gapps::reduction

@@ -180,7 +180,13 @@ Pairs materialize(Conditions& conds, const Seq& s);
 inline Pairs take(Conditions& conds, Res r) { return r.seq ? materialize(conds, r.seq) : std::move(r.pairs); }
 // The pairs of r in a row, valid while r is: a vector's or a Leaf's in place
 // (no copy: most operands of a cross product), any other sequence
-// materialized into r first.
-PairSpan view(Conditions& conds, Res& r);
+// materialized into r first (viewMaterialized). Inline: the reduction views
+// a result at each step of a conjunction.
+PairSpan viewMaterialized(Conditions& conds, Res& r);
+inline PairSpan view(Conditions& conds, Res& r) {
+  if (!r.seq) return {r.pairs.data(), r.pairs.size()};
+  if (r.seq->kind != SeqNode::Leaf) return viewMaterialized(conds, r);
+  return {r.seq->leafPairs(), r.seq->size};
+}
 
 }  // namespace gapps::reduction

@@ -222,15 +222,22 @@ RawPair Reducer::closePair(RawPair p) {
 // environment of its group's pairs, as evalAnd would), while the chain keeps
 // evalAnd's own steps (conjoin, crossFlat, crossPerEnv) until a conjunct is
 // found coupled with some groups and not others: only then does it leave the
-// result evalAnd would have made, so that a chain with nothing to regroup is
-// reduced exactly as before, operation for operation. From there each
-// conjunct joins the groups it is coupled with (chainJoin); where that couples
-// further groups, their conjuncts are conjoined again in written order from
-// their stored programs (a conjunct that reads a variable of its group is
-// evaluated again). Cost: the evaluations of evalAnd, plus per conjunct a test
-// of each group (a mask of fields, and independent() where the masks meet),
-// O(n^2) mask tests of the order for n conjuncts, and the cross products of
-// the groups that merge, redone once per merge.
+// result evalAnd would have made. Until then the groups are a prefix of the
+// chain and the conjuncts after it, and the only work evalAnd did not do is a
+// mask of fields per conjunct and, where a conjunct is coupled with a product
+// of two groups or more, independent() on each group whose fields meet its
+// own: a chain with nothing to regroup is reduced as before (the same program,
+// byte for byte on every example). From there each conjunct joins the groups
+// it is coupled with (chainJoin); where that couples further groups, their
+// conjuncts are conjoined again in written order from their stored programs
+// (a conjunct that reads a variable of its group is evaluated again; a group
+// with G0 starts from the prefix's program). Cost: the evaluations of
+// evalAnd, plus per conjunct a test of each group (a mask, and independent()
+// where the masks meet), O(n^2) mask tests of the order for n conjuncts, and
+// the cross products of the groups that merge, redone once per merge. (The
+// bookkeeping: 0.3% more instructions in the reduction of bench-rules and
+// bench-deep, 4% in bench-wide, whose chains of 24 goals are mostly `do`s of
+// one pair.)
 //
 // A conjunctive rule (LANGUAGE.md §3.1) matches a binary `and` as written:
 // only (and G0 G1) has two ach/maint operands, and where a rule matches it the
@@ -239,26 +246,34 @@ RawPair Reducer::closePair(RawPair p) {
 // in its parts' order (the outputs are the same in every situation).
 
 struct Reducer::Chain {
+  struct Link {  // conjunct k of the chain
+    const Goal* goal = nullptr;
+    const Goal* andGoal = nullptr;  // k >= 1: the `and` whose right operand it is
+    std::vector<int> vars;          // its variables after env, sorted
+    bool bound = false;             // reads a variable of an earlier conjunct
+    bool evaluated = false;
+    // The order's test may read its programs: own is still there (the first
+    // group's are consumed by its cross products) or evals was kept.
+    bool known = false;
+    uint64_t set = 0;  // the fields own may set
+    Res own;           // not bound: its program under env
+    // Bound: its programs as last evaluated, one per environment, for the
+    // order's test; kept once conjuncts are regrouped (`record`).
+    std::vector<Res> evals;
+  };
   Env env;
-  std::vector<const Goal*> goals;  // the conjuncts G0 .. Gn-1
-  std::vector<const Goal*> ands;   // ands[k], k >= 1: the `and` whose right operand is goals[k]
-  std::vector<std::vector<int>> vars;  // each conjunct's variables after env, sorted
-  std::vector<char> bound;             // reads a variable of an earlier conjunct
-  std::vector<char> evaluated;
-  std::vector<Res> own;  // a conjunct that reads no earlier variable: its program under env
-  // Each conjunct's programs as last evaluated (one per environment for a
-  // bound one), for the order's test; a bound conjunct's are kept once
-  // conjuncts are regrouped (`record`): before that, every bound conjunct is
-  // in the group of G0, which is first, and no conjunct written before it is
-  // in a later group, so the test never reads them.
-  std::vector<std::vector<Res>> evals;
+  std::vector<Link> links;
   bool record = false;
+  // Once regrouped: `base`, the program of conjuncts 0 .. baseEnd in written
+  // order, where every fold in written order of a group with G0 starts.
+  Res base;
+  size_t baseEnd = 0;
 };
 
 struct Reducer::ChainGroup {
   std::vector<uint32_t> members;  // written order
   std::vector<int> vars;          // its conjuncts' variables, sorted
-  Res res;                        // its program: the members conjoined in written order (a sequence)
+  Res res;                        // its program: the members conjoined in written order
   uint64_t set = 0;               // the fields its pairs may set
 };
 
@@ -274,6 +289,7 @@ bool meet(const std::vector<int>& a, const std::vector<int>& b) {
 
 template <class T>
 std::vector<T> joined(const std::vector<T>& a, const std::vector<T>& b) {
+  if (b.empty()) return a;
   std::vector<T> out;
   std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
   return out;
@@ -285,77 +301,91 @@ uint64_t setOf(PairSpan ps) {
   return s;
 }
 
-// r as one leaf sequence: copied by pointer into groups, products and tests,
-// and viewed in place (no materializing at each use).
-Res leafRes(Conditions& conds, Res r) {
+// A copy of a program to hand on (a sequence by pointer, a vector by value),
+// the original kept.
+Res copyOf(const Res& r) { return r.seq ? Res{{}, r.seq} : Res{r.pairs, nullptr}; }
+
+// r as one sequence, so that copies share it.
+Res shared(Conditions& conds, Res r) {
   if (r.seq && r.seq->kind == SeqNode::Leaf) return r;
   return Res{{}, leafSeq(take(conds, std::move(r)))};
 }
 
-Res share(const Res& r) { return Res{{}, r.seq}; }
-
 }  // namespace
 
 bool Reducer::chainOwn(Chain& c, size_t k) {
-  if (!c.evaluated[k]) {
-    c.own[k] = leafRes(conds_, eval(c.goals[k], c.env));
-    c.evaluated[k] = 1;
-    c.evals[k].clear();
-    c.evals[k].push_back(share(c.own[k]));
+  Chain::Link& l = c.links[k];
+  if (!l.evaluated) {
+    l.own = eval(l.goal, c.env);
+    l.set = setOf(view(conds_, l.own));
+    l.evaluated = l.known = true;
   }
-  return c.own[k].size() > 0;
+  return l.own.size() > 0;
 }
 
 Res Reducer::chainFold(Chain& c, Res acc, const std::vector<uint32_t>& ms, size_t from) {
   for (size_t i = from; i < ms.size(); ++i) {
     if (acc.size() == 0) return {};
-    const uint32_t m = ms[i];
-    const OriginRec* orig = origin(c.ands[m]->loc);
-    if (c.bound[m]) {
-      acc = crossPerEnv(std::move(acc), c.goals[m], orig, c.ands[m], c.record ? &c.evals[m] : nullptr);
+    Chain::Link& l = c.links[ms[i]];
+    const OriginRec* orig = origin(l.andGoal->loc);
+    if (l.bound) {
+      acc = crossPerEnv(std::move(acc), l.goal, orig, l.andGoal, c.record ? &l.evals : nullptr);
+      l.known = c.record;
     } else {
-      if (!chainOwn(c, m)) return {};
-      acc = conjoin(std::move(acc), share(c.own[m]), orig, c.env, c.ands[m]);
+      if (!chainOwn(c, ms[i])) return {};
+      acc = conjoin(std::move(acc), copyOf(l.own), orig, c.env, l.andGoal);
     }
   }
   return acc;
+}
+
+Res Reducer::chainFoldGroup(Chain& c, const std::vector<uint32_t>& ms) {
+  // A group with G0 has conjuncts 0 .. baseEnd first, whose program is base.
+  if (ms[0] == 0) return chainFold(c, copyOf(c.base), ms, c.baseEnd + 1);
+  return chainFold(c, copyOf(c.links[ms[0]].own), ms, 1);
+}
+
+bool Reducer::coupled(Res& r, uint64_t rset, PairSpan ps, uint64_t set) {
+  // Fields apart: independent() would find nothing to test.
+  return (rset & set) != 0 && !independent(view(conds_, r), ps);
 }
 
 std::vector<size_t> Reducer::coupledGroups(std::vector<ChainGroup>& groups, PairSpan ps,
                                            const std::vector<size_t>& skip) {
   const uint64_t set = setOf(ps);
   std::vector<size_t> out;
-  for (size_t i = 0; i < groups.size(); ++i) {
-    if (std::find(skip.begin(), skip.end(), i) != skip.end()) continue;
-    // Fields apart: independent() would find nothing to test.
-    if ((groups[i].set & set) == 0) continue;
-    if (!independent(view(conds_, groups[i].res), ps)) out.push_back(i);
-  }
+  for (size_t i = 0; i < groups.size(); ++i)
+    if (std::find(skip.begin(), skip.end(), i) == skip.end() && coupled(groups[i].res, groups[i].set, ps, set))
+      out.push_back(i);
   return out;
 }
 
 bool Reducer::chainJoin(Chain& c, std::vector<ChainGroup>& groups, size_t k) {
+  Chain::Link& l = c.links[k];
   std::vector<size_t> join;  // indices into groups, ascending
-  if (c.bound[k]) {
+  if (l.bound) {
     for (size_t i = 0; i < groups.size(); ++i)
-      if (meet(groups[i].vars, c.vars[k])) join.push_back(i);
+      if (meet(groups[i].vars, l.vars)) join.push_back(i);
   } else {
     if (!chainOwn(c, k)) return false;
-    join = coupledGroups(groups, view(conds_, c.own[k]), {});
+    join = coupledGroups(groups, view(conds_, l.own), {});
   }
   std::vector<uint32_t> members;
   for (size_t i : join) members = joined(members, groups[i].members);
   // The joined groups' program, then conjunct k (written after all of them).
   Res res;
   if (join.empty()) {
-    res = share(c.own[k]);
+    res = copyOf(l.own);
   } else {
-    Res acc = join.size() == 1 ? share(groups[join[0]].res)
-                               : chainFold(c, share(c.own[members[0]]), members, 1);
+    Res acc = join.size() == 1 ? copyOf(groups[join[0]].res) : chainFoldGroup(c, members);
     if (acc.size() == 0) return false;
-    const OriginRec* orig = origin(c.ands[k]->loc);
-    res = c.bound[k] ? crossPerEnv(std::move(acc), c.goals[k], orig, c.ands[k], &c.evals[k])
-                     : conjoin(std::move(acc), share(c.own[k]), orig, c.env, c.ands[k]);
+    const OriginRec* orig = origin(l.andGoal->loc);
+    if (l.bound) {
+      res = crossPerEnv(std::move(acc), l.goal, orig, l.andGoal, &l.evals);
+      l.known = true;
+    } else {
+      res = conjoin(std::move(acc), copyOf(l.own), orig, c.env, l.andGoal);
+    }
   }
   members.push_back(static_cast<uint32_t>(k));
   // A group the result is coupled with joins too, and the whole is conjoined
@@ -369,13 +399,13 @@ bool Reducer::chainJoin(Chain& c, std::vector<ChainGroup>& groups, size_t k) {
       join.push_back(i);
     }
     std::sort(join.begin(), join.end());
-    res = chainFold(c, share(c.own[members[0]]), members, 1);
+    res = chainFoldGroup(c, members);
   }
   ChainGroup ng;
   ng.members = std::move(members);
   for (size_t i : join) ng.vars = joined(ng.vars, groups[i].vars);
-  ng.vars = joined(ng.vars, c.vars[k]);
-  ng.res = leafRes(conds_, std::move(res));
+  ng.vars = joined(ng.vars, l.vars);
+  ng.res = shared(conds_, std::move(res));
   ng.set = setOf(view(conds_, ng.res));
   for (auto it = join.rbegin(); it != join.rend(); ++it) groups.erase(groups.begin() + static_cast<ptrdiff_t>(*it));
   // Groups in order of their first conjunct.
@@ -384,27 +414,37 @@ bool Reducer::chainJoin(Chain& c, std::vector<ChainGroup>& groups, size_t k) {
   groups.insert(at, std::move(ng));
   size_t total = 0;
   for (const ChainGroup& x : groups) total += x.res.size();
-  checkSize(total, c.ands.back());
+  checkSize(total, c.links.back().andGoal);
   return true;
 }
 
 bool Reducer::chainOrderKeepsValues(Chain& c, const std::vector<ChainGroup>& groups) {
   std::vector<uint32_t> order;
   for (const ChainGroup& x : groups) order.insert(order.end(), x.members.begin(), x.members.end());
-  std::vector<uint64_t> sets(c.goals.size(), 0);
-  for (uint32_t m : order)
-    for (Res& r : c.evals[m]) sets[m] |= setOf(view(conds_, r));
+  // A conjunct's programs: its own, or those it had under its group's environments.
+  auto programs = [&](uint32_t m) -> Res* { return c.links[m].bound ? c.links[m].evals.data() : &c.links[m].own; };
+  auto count = [&](uint32_t m) { return c.links[m].bound ? c.links[m].evals.size() : size_t{1}; };
+  std::vector<uint64_t> sets(c.links.size(), 0);
+  for (uint32_t m : order) {
+    const Chain::Link& l = c.links[m];
+    if (!l.known) continue;
+    sets[m] = l.set;  // a bound one's: those of its programs
+    for (size_t i = 0; l.bound && i < count(m); ++i) sets[m] |= setOf(view(conds_, programs(m)[i]));
+  }
   for (size_t j = 0; j < order.size(); ++j)
     for (size_t i = 0; i < j; ++i) {
       const uint32_t b = order[i], a = order[j];  // b stands before a
       if (b < a) continue;                        // as written
+      // (Not met: a conjunct of the group of G0 before the regrouping, whose
+      // group is first and holds every conjunct written before it.)
+      if (!c.links[a].known || !c.links[b].known) return false;
       for (uint64_t m = sets[a] & sets[b]; m; m &= m - 1) {
         const size_t f = static_cast<size_t>(__builtin_ctzll(m));
         if (mod_.merge[f].body) return false;
         NodeId v = kNoNode;
         for (uint32_t x : {a, b})
-          for (Res& r : c.evals[x])
-            if (!sameValue(view(conds_, r), f, &v)) return false;
+          for (size_t r = 0; r < count(x); ++r)
+            if (!sameValue(view(conds_, programs(x)[r]), f, &v)) return false;
       }
     }
   return true;
@@ -413,117 +453,143 @@ bool Reducer::chainOrderKeepsValues(Chain& c, const std::vector<ChainGroup>& gro
 Res Reducer::evalChain(const Goal* g, Env env) {
   Chain c;
   c.env = env;
+  size_t n = 1;
   const Goal* x = g;
-  for (; x->form == GoalForm::And; x = x->kids[0]) {
-    c.ands.push_back(x);
-    c.goals.push_back(x->kids[1]);
+  for (; x->form == GoalForm::And; x = x->kids[0]) ++n;
+  c.links.resize(n);
+  size_t at = n;
+  for (x = g; x->form == GoalForm::And; x = x->kids[0]) {
+    c.links[--at].goal = x->kids[1];
+    c.links[at].andGoal = x;
   }
-  c.ands.push_back(nullptr);
-  c.goals.push_back(x);
-  std::reverse(c.ands.begin(), c.ands.end());
-  std::reverse(c.goals.begin(), c.goals.end());
-  const size_t n = c.goals.size();
-  c.vars.resize(n);
-  c.bound.assign(n, 0);
-  c.evaluated.assign(n, 0);
-  c.own.resize(n);
-  c.evals.resize(n);
+  c.links[0].goal = x;
+  c.links[0].andGoal = nullptr;
   std::vector<int> earlier;
-  for (size_t k = 0; k < n; ++k) {
-    collectVars(terms_, c.goals[k], env, c.vars[k]);
-    std::sort(c.vars[k].begin(), c.vars[k].end());
-    c.vars[k].erase(std::unique(c.vars[k].begin(), c.vars[k].end()), c.vars[k].end());
-    c.bound[k] = meet(c.vars[k], earlier);
-    earlier = joined(earlier, c.vars[k]);
+  for (Chain::Link& l : c.links) {
+    collectVars(terms_, l.goal, env, l.vars);
+    if (l.vars.empty()) continue;
+    std::sort(l.vars.begin(), l.vars.end());
+    l.vars.erase(std::unique(l.vars.begin(), l.vars.end()), l.vars.end());
+    l.bound = meet(l.vars, earlier);
+    earlier = joined(earlier, l.vars);
   }
-  std::vector<uint32_t> all(n);
-  for (size_t k = 0; k < n; ++k) all[k] = static_cast<uint32_t>(k);
   // A conjunctive rule on (and G0 G1): the chain as evalAnd takes it.
-  if (Res r; conjRules(c.ands[1], env, &r)) return chainFold(c, std::move(r), all, 2);
+  if (Res r; conjRules(c.links[1].andGoal, env, &r)) {
+    std::vector<uint32_t> all(n);
+    for (size_t k = 0; k < n; ++k) all[k] = static_cast<uint32_t>(k);
+    return chainFold(c, std::move(r), all, 2);
+  }
 
   if (!chainOwn(c, 0)) return {};
   // Until a conjunct is coupled with some groups and not others, `acc` is what
   // evalAnd makes of the conjuncts so far, and the groups say how they are
-  // coupled: an independent conjunct is a group of its own, one coupled with
-  // all of them joins them all in one.
-  Res acc = share(c.own[0]);
-  std::vector<ChainGroup> groups(1);
-  groups[0] = {{0}, c.vars[0], share(c.own[0]), setOf(view(conds_, c.own[0]))};
-  auto joinAll = [&](size_t k) {
-    ChainGroup all1;
-    for (ChainGroup& y : groups) {
-      all1.members.insert(all1.members.end(), y.members.begin(), y.members.end());
-      all1.vars = joined(all1.vars, y.vars);
-    }
-    all1.members.push_back(static_cast<uint32_t>(k));
-    all1.vars = joined(all1.vars, c.vars[k]);
-    acc = leafRes(conds_, std::move(acc));
-    all1.res = share(acc);
-    all1.set = setOf(view(conds_, acc));
-    groups.assign(1, std::move(all1));
+  // coupled: conjuncts 0 .. first are one group (its fields firstSet,
+  // variables firstVars, program firstRes, or acc itself while firstIsAcc),
+  // and each later one a group of its own (own[j]). An independent conjunct
+  // is a group of its own; one coupled with every group joins them all in
+  // one. The first group's own programs are consumed by its cross products.
+  Res acc = std::move(c.links[0].own);
+  c.links[0].known = 0;
+  size_t first = 0;
+  Res firstRes;
+  bool firstIsAcc = true;
+  uint64_t firstSet = c.links[0].set;
+  std::vector<int> firstVars = c.links[0].vars;
+  uint64_t accSet = firstSet;  // the fields of all the groups
+  // The first group's program kept apart from acc, which is about to change.
+  auto keepFirst = [&]() {
+    if (!firstIsAcc) return;
+    acc = shared(conds_, std::move(acc));
+    firstRes = copyOf(acc);
+    firstIsAcc = false;
   };
-  bool regrouped = false;
-  for (size_t k = 1; k < n; ++k) {
-    if (regrouped) {
-      if (!chainJoin(c, groups, k)) return {};
-      continue;
+  // Every group joined in one with conjunct k. Its fields: those of acc's
+  // pairs where k is bound (its own are not known apart), else those the
+  // groups and k may set (a cross product drops pairs, never adds a field).
+  auto joinAll = [&](size_t k) {
+    for (size_t j = first + 1; j <= k; ++j) {
+      if (!c.links[j].vars.empty()) firstVars = joined(firstVars, c.links[j].vars);
+      c.links[j].known = 0;
     }
-    const OriginRec* orig = origin(c.ands[k]->loc);
-    if (c.bound[k]) {
-      size_t sharing = 0;
-      for (const ChainGroup& y : groups) sharing += meet(y.vars, c.vars[k]);
-      if (groups.size() >= 2 && sharing < groups.size()) {
-        regrouped = c.record = true;
-        if (!chainJoin(c, groups, k)) return {};
-        continue;
-      }
-      acc = crossPerEnv(std::move(acc), c.goals[k], orig, c.ands[k], nullptr);
+    first = k;
+    if (!firstIsAcc) firstRes = Res{};
+    firstIsAcc = true;
+    firstSet = accSet = c.links[k].bound ? setOf(view(conds_, acc)) : accSet | c.links[k].set;
+  };
+  size_t k = 1;
+  for (; k < n; ++k) {
+    Chain::Link& l = c.links[k];
+    const size_t ngroups = k - first;
+    const OriginRec* orig = origin(l.andGoal->loc);
+    if (l.bound) {
+      size_t sharing = meet(firstVars, l.vars);
+      for (size_t j = first + 1; j < k; ++j) sharing += meet(c.links[j].vars, l.vars);
+      if (ngroups >= 2 && sharing < ngroups) break;
+      acc = crossPerEnv(std::move(acc), l.goal, orig, l.andGoal, nullptr);
       if (acc.size() == 0) return {};
       joinAll(k);
       continue;
     }
     if (!chainOwn(c, k)) return {};
-    Res sb = share(c.own[k]);
     uint64_t flat;
     size_t pairs;
-    const bool small = smaller(view(conds_, acc), view(conds_, sb), &flat, &pairs);
-    if (small && independent(view(conds_, acc), view(conds_, sb))) {
-      checkSize(pairs, c.ands[k]);
-      acc = makeProduct(std::move(acc), std::move(sb), flat, pairs, orig, env, c.ands[k]);
-      groups.push_back({{static_cast<uint32_t>(k)}, c.vars[k], share(c.own[k]), setOf(view(conds_, c.own[k]))});
+    const bool small = smaller(view(conds_, acc), view(conds_, l.own), &flat, &pairs);
+    if (small && independent(view(conds_, acc), view(conds_, l.own))) {
+      keepFirst();
+      checkSize(pairs, l.andGoal);
+      acc = makeProduct(std::move(acc), copyOf(l.own), flat, pairs, orig, env, l.andGoal);
+      accSet |= l.set;
       continue;
     }
-    // Coupled with some groups and not others (the fields of none: nothing to test).
-    const bool apart = (setOf(view(conds_, acc)) & setOf(view(conds_, sb))) == 0;
-    if (!apart && groups.size() >= 2) {
-      const size_t coupled = coupledGroups(groups, view(conds_, sb), {}).size();
-      if (coupled > 0 && coupled < groups.size()) {
-        regrouped = c.record = true;
-        if (!chainJoin(c, groups, k)) return {};
-        continue;
-      }
+    // Coupled with some groups and not others (the fields of none: nothing to
+    // test). Tested only where the product was smaller: otherwise one side is
+    // a pair or two, and crossing is what evalAnd does and near as small.
+    bool apart = (accSet & l.set) == 0;
+    if (small && !apart && ngroups >= 2) {
+      const PairSpan ps = view(conds_, l.own);
+      size_t nc = coupled(firstRes, firstSet, ps, l.set);
+      for (size_t j = first + 1; j < k; ++j) nc += coupled(c.links[j].own, c.links[j].set, ps, l.set);
+      if (nc > 0 && nc < ngroups) break;
+      apart = nc == 0;
     }
     // Crossed, as evalAnd does: coupled with every group, or no smaller; in
-    // the second case, with its fields apart, still a group of its own (a
+    // the second case, independent of them all, still a group of its own (a
     // later conjunct may couple with one group and not another).
-    acc = crossFlat(std::move(acc), std::move(sb), orig, env, c.ands[k]);
-    if (acc.size() == 0) return {};
-    if (apart)
-      groups.push_back({{static_cast<uint32_t>(k)}, c.vars[k], share(c.own[k]), setOf(view(conds_, c.own[k]))});
-    else
+    if (apart) {
+      keepFirst();
+      acc = crossFlat(std::move(acc), copyOf(l.own), orig, env, l.andGoal);
+      accSet |= l.set;
+    } else {
+      acc = crossFlat(std::move(acc), std::move(l.own), orig, env, l.andGoal);
       joinAll(k);
+    }
+    if (acc.size() == 0) return {};
   }
-  if (!regrouped) return acc;
+  if (k == n) return acc;
+  // Regrouped from conjunct k on: the groups so far as ChainGroups, then chainJoin.
+  keepFirst();
+  c.record = true;
+  c.base = copyOf(firstRes);
+  c.baseEnd = first;
+  std::vector<ChainGroup> groups;
+  groups.push_back({{}, firstVars, std::move(firstRes), firstSet});
+  for (size_t j = 0; j <= first; ++j) groups[0].members.push_back(static_cast<uint32_t>(j));
+  for (size_t j = first + 1; j < k; ++j)
+    groups.push_back({{static_cast<uint32_t>(j)}, c.links[j].vars, copyOf(c.links[j].own), c.links[j].set});
+  for (; k < n; ++k)
+    if (!chainJoin(c, groups, k)) return {};
   // The conjuncts written in another order: only where it changes no value.
+  std::vector<uint32_t> all(n);
+  for (size_t i = 0; i < n; ++i) all[i] = static_cast<uint32_t>(i);
   auto inOrder = [&]() {
     c.record = false;
-    return chainFold(c, share(c.own[0]), all, 1);
+    return chainFoldGroup(c, all);
   };
   if (!chainOrderKeepsValues(c, groups)) return inOrder();
   const OriginRec* orig = origin(g->loc);
-  Res out = share(groups[0].res);
+  Res out = copyOf(groups[0].res);
   for (size_t i = 1; i < groups.size(); ++i) {
-    Res sb = share(groups[i].res);
+    Res sb = copyOf(groups[i].res);
     uint64_t flat;
     size_t pairs;
     const bool small = smaller(view(conds_, out), view(conds_, sb), &flat, &pairs);

@@ -146,8 +146,20 @@ private:
   Res crossFlat(Res sa, Res sb, const OriginRec* orig, Env env, const Goal* g);
   Res crossPerEnv(Res sa, const Goal* B, const OriginRec* orig, const Goal* g, std::vector<Res>* evals);
   // The counts of a product of a and b (its expansion's pairs, saturating, and
-  // its own); true if it has fewer pairs than its expansion.
-  bool smaller(PairSpan a, PairSpan b, uint64_t* flat, size_t* pairs);
+  // its own); true if it has fewer pairs than its expansion. Kept only where
+  // it is smaller: a product whose sides have one pair each (or 2 and 2) is no
+  // fewer pairs than its expansion, and a flat pair is the cheaper circuit
+  // (one AND, no merge). Inline: asked at each step of a conjunction.
+  bool smaller(PairSpan a, PairSpan b, uint64_t* flat, size_t* pairs) {
+    uint64_t fa, fb;
+    size_t na, nb;
+    counts(a, &fa, &na);
+    counts(b, &fb, &nb);
+    const unsigned __int128 f = static_cast<unsigned __int128>(fa) * fb;
+    *flat = f >= UINT64_MAX ? UINT64_MAX : static_cast<uint64_t>(f);
+    *pairs = na + nb;
+    return f > na + nb;
+  }
 
   // One pair of a cross product; false if it is unmergeable at compile time.
   inline bool combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r);
@@ -174,6 +186,8 @@ private:
   const Term* mergeBody(const MergeDef& d, const Term* a, const Term* b);
   // r with its products expanded (the pairs a cross product needs); r itself when it has none.
   Res flatten(Res r);
+  // The pairs of r with its products expanded, in place: r's own when it has none.
+  PairSpan expandedView(Res& r);
   // The pairs of r in order, every product replaced by the pairs of its
   // expansion: what the cross product of its parts makes, in order.
   Pairs expandAll(Res r);
@@ -200,10 +214,14 @@ private:
   // acc, the program of ms[0 .. from), conjoined with ms[from ..] one at a
   // time in their order, each step evalAnd's: empty once any step is.
   Res chainFold(Chain& c, Res acc, const std::vector<uint32_t>& ms, size_t from);
+  // The conjuncts ms (a group, or groups joined) conjoined in written order.
+  Res chainFoldGroup(Chain& c, const std::vector<uint32_t>& ms);
   // Conjunct k joins the groups it is coupled with (by a variable, or by a
   // field: independent()), and the groups the result is then coupled with, in
   // one group folded in written order; false if its program is empty.
   bool chainJoin(Chain& c, std::vector<ChainGroup>& groups, size_t k);
+  // r (its fields rset) and ps (its fields set) are coupled by a field: independent() says no.
+  bool coupled(Res& r, uint64_t rset, PairSpan ps, uint64_t set);
   // Groups coupled with the program ps by a field.
   std::vector<size_t> coupledGroups(std::vector<ChainGroup>& groups, PairSpan ps, const std::vector<size_t>& skip);
   // The order of the groups moves no conjunct past another with which it may
