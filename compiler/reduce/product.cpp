@@ -202,4 +202,418 @@ RawPair Reducer::closePair(RawPair p) {
   return p;
 }
 
+
+// ---- chains of conjuncts ----------------------------------------------------
+//
+// The front end folds (and G0 .. Gn-1) left, and evalAnd alone would see
+// binary ands: (and A B C) with A and C coupled and B independent of both
+// becomes the product [A, B], which C then couples with, so that all three
+// are expanded: |A| x |B| x |C| pairs where [A x C, B] would do. A chain is
+// taken here as a whole instead. Its conjuncts are partitioned into groups:
+// coupled conjuncts (a variable one binds and the other reads, or a field on
+// which independent() finds their programs coupled), transitively, are in one
+// group, whose program is the cross product of its conjuncts in their written
+// order (bindings flow left to right as ever); the groups, ordered by their
+// first conjunct, are the parts of one product.
+//
+// Exact (../FACTORING.md's lemma): a group's true combinations in written
+// order are those of the chain restricted to it, and with the groups
+// independent, the first true combination of the chain is made of each
+// group's first. What the new order changes is the order of the merges: where
+// several conjuncts set a field, the first one's value is kept (a mergeability
+// that is the constant true) and a `defmerge` folds in order. So a conjunct may
+// move past another (stand before one it was written after) only where, on
+// every field both may set, all their values are one expression and the field
+// has no merge function (chainOrderKeepsValues); else the chain is conjoined
+// in written order, as evalAnd would have.
+//
+// The conjuncts are evaluated in written order, each once under the chain's
+// environment (one that reads a variable an earlier one binds: under each
+// environment of its group's pairs, as evalAnd would), while the chain keeps
+// evalAnd's own steps (conjoin, crossFlat, crossPerEnv) until a conjunct is
+// found coupled with some groups and not others: only then does it leave the
+// result evalAnd would have made. Until then the groups are a prefix of the
+// chain and the conjuncts after it, and the only work evalAnd did not do is a
+// mask of fields per conjunct and, where a conjunct is coupled with a product
+// of two groups or more, independent() on each group whose fields meet its
+// own: a chain with nothing to regroup is reduced as before (the same program,
+// byte for byte on every example). From there each conjunct joins the groups
+// it is coupled with (chainJoin); where that couples further groups, their
+// conjuncts are conjoined again in written order from their stored programs
+// (a conjunct that reads a variable of its group is evaluated again; a group
+// with G0 starts from the prefix's program). Cost: the evaluations of
+// evalAnd, plus per conjunct a test of each group (a mask, and independent()
+// where the masks meet), O(n^2) mask tests of the order for n conjuncts, and
+// the cross products of the groups that merge, redone once per merge. (The
+// bookkeeping: 0.3% more instructions in the reduction of bench-rules and
+// bench-deep, 4% in bench-wide, whose chains of 24 goals are mostly `do`s of
+// one pair.)
+//
+// A conjunctive rule (LANGUAGE.md §3.1) matches a binary `and` as written:
+// only (and G0 G1) has two ach/maint operands, and where a rule matches it the
+// chain is evalAnd's, unchanged. The order of the product is not the written
+// order, so `gapps reduce --flat` lists the combinations of such a product
+// in its parts' order (the outputs are the same in every situation).
+
+struct Reducer::Chain {
+  struct Link {  // conjunct k of the chain
+    const Goal* goal = nullptr;
+    const Goal* andGoal = nullptr;  // k >= 1: the `and` whose right operand it is
+    std::vector<int> vars;          // its variables after env, sorted
+    bool bound = false;             // reads a variable of an earlier conjunct
+    bool evaluated = false;
+    // The order's test may read its programs: own is still there (the first
+    // group's are consumed by its cross products) or evals was kept.
+    bool known = false;
+    uint64_t set = 0;  // the fields own may set
+    Res own;           // not bound: its program under env
+    // Bound: its programs as last evaluated, one per environment, for the
+    // order's test; kept once conjuncts are regrouped (`record`).
+    std::vector<Res> evals;
+  };
+  Env env;
+  std::vector<Link> links;
+  bool record = false;
+  // Once regrouped: `base`, the program of conjuncts 0 .. baseEnd in written
+  // order, where every fold in written order of a group with G0 starts.
+  Res base;
+  size_t baseEnd = 0;
+};
+
+struct Reducer::ChainGroup {
+  std::vector<uint32_t> members;  // written order
+  std::vector<int> vars;          // its conjuncts' variables, sorted
+  Res res;                        // its program: the members conjoined in written order
+  uint64_t set = 0;               // the fields its pairs may set
+};
+
+namespace {
+
+bool meet(const std::vector<int>& a, const std::vector<int>& b) {
+  for (size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+    if (a[i] == b[j]) return true;
+    a[i] < b[j] ? ++i : ++j;
+  }
+  return false;
+}
+
+template <class T>
+std::vector<T> joined(const std::vector<T>& a, const std::vector<T>& b) {
+  if (b.empty()) return a;
+  std::vector<T> out;
+  std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+uint64_t setOf(PairSpan ps) {
+  uint64_t s = 0;
+  for (const RawPair& p : ps) s |= p.set;
+  return s;
+}
+
+// A copy of a program to hand on (a sequence by pointer, a vector by value),
+// the original kept.
+Res copyOf(const Res& r) { return r.seq ? Res{{}, r.seq} : Res{r.pairs, nullptr}; }
+
+// r as one sequence, so that copies share it.
+Res shared(Conditions& conds, Res r) {
+  if (r.seq && r.seq->kind == SeqNode::Leaf) return r;
+  return Res{{}, leafSeq(take(conds, std::move(r)))};
+}
+
+}  // namespace
+
+bool Reducer::chainOwn(Chain& c, size_t k) {
+  Chain::Link& l = c.links[k];
+  if (!l.evaluated) {
+    l.own = eval(l.goal, c.env);
+    l.set = setOf(view(conds_, l.own));
+    l.evaluated = l.known = true;
+  }
+  return l.own.size() > 0;
+}
+
+Res Reducer::chainFold(Chain& c, Res acc, const std::vector<uint32_t>& ms, size_t from) {
+  for (size_t i = from; i < ms.size(); ++i) {
+    if (acc.size() == 0) return {};
+    Chain::Link& l = c.links[ms[i]];
+    const OriginRec* orig = origin(l.andGoal->loc);
+    if (l.bound) {
+      acc = crossPerEnv(std::move(acc), l.goal, orig, l.andGoal, c.record ? &l.evals : nullptr);
+      l.known = c.record;
+    } else {
+      if (!chainOwn(c, ms[i])) return {};
+      acc = conjoin(std::move(acc), copyOf(l.own), orig, c.env, l.andGoal);
+    }
+  }
+  return acc;
+}
+
+Res Reducer::chainFoldGroup(Chain& c, const std::vector<uint32_t>& ms) {
+  // A group with G0 has conjuncts 0 .. baseEnd first, whose program is base.
+  if (ms[0] == 0) return chainFold(c, copyOf(c.base), ms, c.baseEnd + 1);
+  return chainFold(c, copyOf(c.links[ms[0]].own), ms, 1);
+}
+
+bool Reducer::coupled(Res& r, uint64_t rset, PairSpan ps, uint64_t set) {
+  // Fields apart: independent() would find nothing to test.
+  return (rset & set) != 0 && !independent(view(conds_, r), ps);
+}
+
+std::vector<size_t> Reducer::coupledGroups(std::vector<ChainGroup>& groups, PairSpan ps,
+                                           const std::vector<size_t>& skip) {
+  const uint64_t set = setOf(ps);
+  std::vector<size_t> out;
+  for (size_t i = 0; i < groups.size(); ++i)
+    if (std::find(skip.begin(), skip.end(), i) == skip.end() && coupled(groups[i].res, groups[i].set, ps, set))
+      out.push_back(i);
+  return out;
+}
+
+bool Reducer::chainJoin(Chain& c, std::vector<ChainGroup>& groups, size_t k) {
+  Chain::Link& l = c.links[k];
+  std::vector<size_t> join;  // indices into groups, ascending
+  if (l.bound) {
+    for (size_t i = 0; i < groups.size(); ++i)
+      if (meet(groups[i].vars, l.vars)) join.push_back(i);
+  } else {
+    if (!chainOwn(c, k)) return false;
+    join = coupledGroups(groups, view(conds_, l.own), {});
+  }
+  std::vector<uint32_t> members;
+  for (size_t i : join) members = joined(members, groups[i].members);
+  // The joined groups' program, then conjunct k (written after all of them).
+  Res res;
+  if (join.empty()) {
+    res = copyOf(l.own);
+  } else {
+    Res acc = join.size() == 1 ? copyOf(groups[join[0]].res) : chainFoldGroup(c, members);
+    if (acc.size() == 0) return false;
+    const OriginRec* orig = origin(l.andGoal->loc);
+    if (l.bound) {
+      res = crossPerEnv(std::move(acc), l.goal, orig, l.andGoal, &l.evals);
+      l.known = true;
+    } else {
+      res = conjoin(std::move(acc), copyOf(l.own), orig, c.env, l.andGoal);
+    }
+  }
+  members.push_back(static_cast<uint32_t>(k));
+  // A group the result is coupled with joins too, and the whole is conjoined
+  // again in written order, until no other group is coupled with it.
+  for (;;) {
+    if (res.size() == 0) return false;
+    std::vector<size_t> more = coupledGroups(groups, view(conds_, res), join);
+    if (more.empty()) break;
+    for (size_t i : more) {
+      members = joined(members, groups[i].members);
+      join.push_back(i);
+    }
+    std::sort(join.begin(), join.end());
+    res = chainFoldGroup(c, members);
+  }
+  ChainGroup ng;
+  ng.members = std::move(members);
+  for (size_t i : join) ng.vars = joined(ng.vars, groups[i].vars);
+  ng.vars = joined(ng.vars, l.vars);
+  ng.res = shared(conds_, std::move(res));
+  ng.set = setOf(view(conds_, ng.res));
+  for (auto it = join.rbegin(); it != join.rend(); ++it) groups.erase(groups.begin() + static_cast<ptrdiff_t>(*it));
+  // Groups in order of their first conjunct.
+  auto at = std::find_if(groups.begin(), groups.end(),
+                         [&](const ChainGroup& x) { return x.members[0] > ng.members[0]; });
+  groups.insert(at, std::move(ng));
+  size_t total = 0;
+  for (const ChainGroup& x : groups) total += x.res.size();
+  checkSize(total, c.links.back().andGoal);
+  return true;
+}
+
+bool Reducer::chainOrderKeepsValues(Chain& c, const std::vector<ChainGroup>& groups) {
+  std::vector<uint32_t> order;
+  for (const ChainGroup& x : groups) order.insert(order.end(), x.members.begin(), x.members.end());
+  // A conjunct's programs: its own, or those it had under its group's environments.
+  auto programs = [&](uint32_t m) -> Res* { return c.links[m].bound ? c.links[m].evals.data() : &c.links[m].own; };
+  auto count = [&](uint32_t m) { return c.links[m].bound ? c.links[m].evals.size() : size_t{1}; };
+  std::vector<uint64_t> sets(c.links.size(), 0);
+  for (uint32_t m : order) {
+    const Chain::Link& l = c.links[m];
+    if (!l.known) continue;
+    sets[m] = l.set;  // a bound one's: those of its programs
+    for (size_t i = 0; l.bound && i < count(m); ++i) sets[m] |= setOf(view(conds_, programs(m)[i]));
+  }
+  for (size_t j = 0; j < order.size(); ++j)
+    for (size_t i = 0; i < j; ++i) {
+      const uint32_t b = order[i], a = order[j];  // b stands before a
+      if (b < a) continue;                        // as written
+      // (Not met: a conjunct of the group of G0 before the regrouping, whose
+      // group is first and holds every conjunct written before it.)
+      if (!c.links[a].known || !c.links[b].known) return false;
+      for (uint64_t m = sets[a] & sets[b]; m; m &= m - 1) {
+        const size_t f = static_cast<size_t>(__builtin_ctzll(m));
+        if (mod_.merge[f].body) return false;
+        NodeId v = kNoNode;
+        for (uint32_t x : {a, b})
+          for (size_t r = 0; r < count(x); ++r)
+            if (!sameValue(view(conds_, programs(x)[r]), f, &v)) return false;
+      }
+    }
+  return true;
+}
+
+Res Reducer::evalChain(const Goal* g, Env env) {
+  Chain c;
+  c.env = env;
+  size_t n = 1;
+  const Goal* x = g;
+  for (; x->form == GoalForm::And; x = x->kids[0]) ++n;
+  c.links.resize(n);
+  size_t at = n;
+  for (x = g; x->form == GoalForm::And; x = x->kids[0]) {
+    c.links[--at].goal = x->kids[1];
+    c.links[at].andGoal = x;
+  }
+  c.links[0].goal = x;
+  c.links[0].andGoal = nullptr;
+  std::vector<int> earlier;
+  for (Chain::Link& l : c.links) {
+    collectVars(terms_, l.goal, env, l.vars);
+    if (l.vars.empty()) continue;
+    std::sort(l.vars.begin(), l.vars.end());
+    l.vars.erase(std::unique(l.vars.begin(), l.vars.end()), l.vars.end());
+    l.bound = meet(l.vars, earlier);
+    earlier = joined(earlier, l.vars);
+  }
+  // A conjunctive rule on (and G0 G1): the chain as evalAnd takes it.
+  if (Res r; conjRules(c.links[1].andGoal, env, &r)) {
+    std::vector<uint32_t> all(n);
+    for (size_t k = 0; k < n; ++k) all[k] = static_cast<uint32_t>(k);
+    return chainFold(c, std::move(r), all, 2);
+  }
+
+  if (!chainOwn(c, 0)) return {};
+  // Until a conjunct is coupled with some groups and not others, `acc` is what
+  // evalAnd makes of the conjuncts so far, and the groups say how they are
+  // coupled: conjuncts 0 .. first are one group (its fields firstSet,
+  // variables firstVars, program firstRes, or acc itself while firstIsAcc),
+  // and each later one a group of its own (own[j]). An independent conjunct
+  // is a group of its own; one coupled with every group joins them all in
+  // one. The first group's own programs are consumed by its cross products.
+  Res acc = std::move(c.links[0].own);
+  c.links[0].known = 0;
+  size_t first = 0;
+  Res firstRes;
+  bool firstIsAcc = true;
+  uint64_t firstSet = c.links[0].set;
+  std::vector<int> firstVars = c.links[0].vars;
+  uint64_t accSet = firstSet;  // the fields of all the groups
+  // The first group's program kept apart from acc, which is about to change.
+  auto keepFirst = [&]() {
+    if (!firstIsAcc) return;
+    acc = shared(conds_, std::move(acc));
+    firstRes = copyOf(acc);
+    firstIsAcc = false;
+  };
+  // Every group joined in one with conjunct k. Its fields: those of acc's
+  // pairs where k is bound (its own are not known apart), else those the
+  // groups and k may set (a cross product drops pairs, never adds a field).
+  auto joinAll = [&](size_t k) {
+    for (size_t j = first + 1; j <= k; ++j) {
+      if (!c.links[j].vars.empty()) firstVars = joined(firstVars, c.links[j].vars);
+      c.links[j].known = 0;
+    }
+    first = k;
+    if (!firstIsAcc) firstRes = Res{};
+    firstIsAcc = true;
+    firstSet = accSet = c.links[k].bound ? setOf(view(conds_, acc)) : accSet | c.links[k].set;
+  };
+  size_t k = 1;
+  for (; k < n; ++k) {
+    Chain::Link& l = c.links[k];
+    const size_t ngroups = k - first;
+    const OriginRec* orig = origin(l.andGoal->loc);
+    if (l.bound) {
+      size_t sharing = meet(firstVars, l.vars);
+      for (size_t j = first + 1; j < k; ++j) sharing += meet(c.links[j].vars, l.vars);
+      if (ngroups >= 2 && sharing < ngroups) break;
+      acc = crossPerEnv(std::move(acc), l.goal, orig, l.andGoal, nullptr);
+      if (acc.size() == 0) return {};
+      joinAll(k);
+      continue;
+    }
+    if (!chainOwn(c, k)) return {};
+    uint64_t flat;
+    size_t pairs;
+    const bool small = smaller(view(conds_, acc), view(conds_, l.own), &flat, &pairs);
+    if (small && independent(view(conds_, acc), view(conds_, l.own))) {
+      keepFirst();
+      checkSize(pairs, l.andGoal);
+      acc = makeProduct(std::move(acc), copyOf(l.own), flat, pairs, orig, env, l.andGoal);
+      accSet |= l.set;
+      continue;
+    }
+    // Coupled with some groups and not others (the fields of none: nothing to
+    // test). Tested only where the product was smaller: otherwise one side is
+    // a pair or two, and crossing is what evalAnd does and near as small.
+    bool apart = (accSet & l.set) == 0;
+    if (small && !apart && ngroups >= 2) {
+      const PairSpan ps = view(conds_, l.own);
+      size_t nc = coupled(firstRes, firstSet, ps, l.set);
+      for (size_t j = first + 1; j < k; ++j) nc += coupled(c.links[j].own, c.links[j].set, ps, l.set);
+      if (nc > 0 && nc < ngroups) break;
+      apart = nc == 0;
+    }
+    // Crossed, as evalAnd does: coupled with every group, or no smaller; in
+    // the second case, independent of them all, still a group of its own (a
+    // later conjunct may couple with one group and not another).
+    if (apart) {
+      keepFirst();
+      acc = crossFlat(std::move(acc), copyOf(l.own), orig, env, l.andGoal);
+      accSet |= l.set;
+    } else {
+      acc = crossFlat(std::move(acc), std::move(l.own), orig, env, l.andGoal);
+      joinAll(k);
+    }
+    if (acc.size() == 0) return {};
+  }
+  if (k == n) return acc;
+  // Regrouped from conjunct k on: the groups so far as ChainGroups, then chainJoin.
+  keepFirst();
+  c.record = true;
+  c.base = copyOf(firstRes);
+  c.baseEnd = first;
+  std::vector<ChainGroup> groups;
+  groups.push_back({{}, firstVars, std::move(firstRes), firstSet});
+  for (size_t j = 0; j <= first; ++j) groups[0].members.push_back(static_cast<uint32_t>(j));
+  for (size_t j = first + 1; j < k; ++j)
+    groups.push_back({{static_cast<uint32_t>(j)}, c.links[j].vars, copyOf(c.links[j].own), c.links[j].set});
+  for (; k < n; ++k)
+    if (!chainJoin(c, groups, k)) return {};
+  // The conjuncts written in another order: only where it changes no value.
+  std::vector<uint32_t> all(n);
+  for (size_t i = 0; i < n; ++i) all[i] = static_cast<uint32_t>(i);
+  auto inOrder = [&]() {
+    c.record = false;
+    return chainFoldGroup(c, all);
+  };
+  if (!chainOrderKeepsValues(c, groups)) return inOrder();
+  const OriginRec* orig = origin(g->loc);
+  Res out = copyOf(groups[0].res);
+  for (size_t i = 1; i < groups.size(); ++i) {
+    Res sb = copyOf(groups[i].res);
+    uint64_t flat;
+    size_t pairs;
+    const bool small = smaller(view(conds_, out), view(conds_, sb), &flat, &pairs);
+    // Each group was tested against each other one; the groups so far as one
+    // program against the next is what makeProduct's parts rest on.
+    if (!independent(view(conds_, out), view(conds_, sb))) return inOrder();
+    if (small) {
+      checkSize(pairs, g);
+      out = makeProduct(std::move(out), std::move(sb), flat, pairs, orig, env, g);
+    } else {
+      out = crossFlat(std::move(out), std::move(sb), orig, env, g);
+    }
+  }
+  return out;
+}
+
 }  // namespace gapps::reduction

@@ -4,8 +4,11 @@
 # bindings, and bench-factor) co-simulates against the evaluator of the FLAT
 # program (--flat-reference) with both selectors and 0 mismatches; and yosys
 # proves the factored core equal to the flat one (gapps equiv --flat) on every
-# example and on generated programs (factor:16:4 with selectors shaped by
-# arrival, verilog/selector.cpp), and refutes a mutated copy.
+# example and on generated programs, and refutes a mutated copy. Among them:
+# merger units (a difference merge in a nested product), selectors shaped by
+# arrival (verilog/selector.cpp), and chains whose coupled goals are not
+# neighbours, grouped by the reducer (a ?n bound first and read last, or
+# `clash` set by the first and the last goal).
 # Usage: tests/cosim/factor.sh GAPPS CACHE_DIR GAPPS_GEN
 source "$(dirname "$0")/lib.sh"
 gapps=$1
@@ -18,9 +21,10 @@ trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$cache/programs"
 progs=()
 # The first three have merger units (defmerge fields set by several parts;
-# factor:164:1 a difference merge in a nested product) and small flat
-# circuits, for the proofs below; the last has selectors shaped by arrival.
-for spec in factor:164:1 factor:28:1 factor:11:2 bench-merge:2:2 factor:1:4 factor:18:3 bench-factor:6:6 factor:16:4; do
+# the first a difference merge in a nested product) and small flat circuits,
+# for the proofs below; the fifth and sixth are regrouped chains; the last has selectors
+# shaped by arrival.
+for spec in factor:45:2 factor:8:2 factor:105:1 bench-merge:2:2 factor:84:4 factor:84:1 bench-factor:6:6 factor:6:4; do
   IFS=: read -r kind seed size <<<"$spec"
   prog="$cache/programs/${kind}_${seed}_$size.gapps"
   "$gen" --kind "$kind" --seed "$seed" --size "$size" -o "$prog"
@@ -46,7 +50,7 @@ grep -q "Shaped by arrival" "$tmp/shaped/"*.v || fail "$(basename "${progs[-1]}"
 # Formal: factored = flat (the combinational core; the registered module is the
 # same registers around it) for every example and the generated programs whose
 # flat circuit is small.
-for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}" "${progs[2]}" "${progs[-1]}"; do
+for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}" "${progs[2]}" "${progs[4]}" "${progs[5]}" "${progs[-1]}"; do
   rc=0
   "$gapps" equiv --flat --core-only "$prog" >"$tmp/equiv.log" 2>&1 || rc=$?
   if [ "$rc" != 0 ] || ! grep -q "core (combinational): proved equivalent" "$tmp/equiv.log"; then
@@ -69,7 +73,7 @@ else
     tail -20 "$tmp/mut.log" >&2
   fi
 fi
-# And a mutated merger unit (the operands of factor:164:1's difference merge
+# And a mutated merger unit (the operands of factor:45:2's difference merge
 # swapped, b - a for a - b) is refuted too.
 "$gapps" emit "${progs[0]}" -o "$tmp/ma" >/dev/null 2>&1
 "$gapps" emit --no-factor "${progs[0]}" -o "$tmp/ml" >/dev/null 2>&1
