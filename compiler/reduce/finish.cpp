@@ -308,10 +308,40 @@ bool Reducer::buildMerges(Product& pd, const OriginRec* orig) {
       mg.value[m] = dag.addChosen(t);
       mg.set[m] = alwaysSets(*prog_, pd.parts[m], f) ? dag.constBool(true) : dag.addChosen(ValueType::boolean());
     }
+    std::string err;
+    // Every setter always sets the field and the merge is one associative
+    // operator of its two operands (+, min, max, the bit operations, and, or,
+    // xor: exact on exact values): the fold re-associated as a balanced tree,
+    // the same value at ceil(log2 k) operators deep instead of k - 1.
+    if (setters.size() >= 3 && std::all_of(setters.begin(), setters.end(), [&](size_t m) { return dag.isTrue(mg.set[m]); })) {
+      const Term* body = mergeBody(mf, lower_.symbolFor(mg.value[setters[0]]), lower_.symbolFor(mg.value[setters[1]]));
+      const NodeId both = isBool ? lower_.lowerBool(body) : lower_.lower(body);
+      if (both == kNoNode) return false;  // reported
+      const Node& n = dag.node(both);
+      const bool assoc = n.op == Op::Add || n.op == Op::Min || n.op == Op::Max || n.op == Op::BitAnd ||
+                         n.op == Op::BitOr || n.op == Op::BitXor || n.op == Op::And || n.op == Op::Or ||
+                         n.op == Op::Xor;
+      if (assoc && n.args.size() == 2 && n.args[0] == mg.value[setters[0]] && n.args[1] == mg.value[setters[1]]) {
+        const Op op = n.op;
+        auto tree = [&](auto& self, size_t lo, size_t hi) -> NodeId {
+          if (hi - lo == 1) return mg.value[setters[lo]];
+          const size_t mid = lo + (hi - lo + 1) / 2;
+          const NodeId l = self(self, lo, mid), r = self(self, mid, hi);
+          return l == kNoNode || r == kNoNode ? kNoNode : dag.make(op, {l, r}, &err);
+        };
+        mg.out = tree(tree, 0, setters.size());
+        if (mg.out == kNoNode) {
+          diags_.error(orig->formLoc, fmt::format("in the merge of field '{}': {}", mod_.fields[f].name, err),
+                       {{mf.loc, "the field's defmerge"}});
+          return false;
+        }
+        pd.merges.push_back(std::move(mg));
+        continue;
+      }
+    }
     // acc := the first setter's; then per setter: its value where acc is
     // unset, merge(acc, its value) where both are, acc where it is unset.
     NodeId acc = mg.value[setters[0]], accSet = mg.set[setters[0]];
-    std::string err;
     for (size_t i = 1; i < setters.size() && acc != kNoNode; ++i) {
       const size_t m = setters[i];
       const Term* body = mergeBody(mf, lower_.symbolFor(acc), lower_.symbolFor(mg.value[m]));

@@ -58,41 +58,34 @@ for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}" "${progs[2]}" "${p
     tail -20 "$tmp/equiv.log" >&2
   fi
 done
+# expect_refuted FLAT.v ORIG.v MUT.v WHAT: the mutation applied (MUT differs
+# from ORIG) and yosys refutes MUT against the flat circuit.
+expect_refuted() {
+  if cmp -s "$3" "$2"; then
+    fail "the mutation of $4 did not apply"
+    return
+  fi
+  local rc=0
+  "$gapps" equiv --core-only --verilog "$1" "$3" >"$tmp/mut.log" 2>&1 || rc=$?
+  if [ "$rc" != 1 ] || ! grep -q "NOT equivalent" "$tmp/mut.log"; then
+    fail "a mutated $4 was not refuted (exit $rc)"
+    tail -20 "$tmp/mut.log" >&2
+  fi
+}
 # The proof can fail: a mutated factored circuit (one merged field's source
 # swapped for the default) is refuted against the flat one.
 "$gapps" emit "$root/rules/diff_drive.gapps" -o "$tmp/fa" >/dev/null 2>&1
 "$gapps" emit --no-factor "$root/rules/diff_drive.gapps" -o "$tmp/fl" >/dev/null 2>&1
 sed -E 's/^(    wire \[2:0\] sel_x0_speech = ).*;(.*)$/\13'"'"'d0;\2/' "$tmp/fa/diff_drive.v" >"$tmp/mut.v"
-if cmp -s "$tmp/mut.v" "$tmp/fa/diff_drive.v"; then
-  fail "the mutation did not apply (the factored diff_drive has no sel_x0_speech wire)"
-else
-  rc=0
-  "$gapps" equiv --core-only --verilog "$tmp/fl/diff_drive.v" "$tmp/mut.v" >"$tmp/mut.log" 2>&1 || rc=$?
-  if [ "$rc" != 1 ] || ! grep -q "NOT equivalent" "$tmp/mut.log"; then
-    fail "a mutated factored circuit was not refuted (exit $rc)"
-    tail -20 "$tmp/mut.log" >&2
-  fi
-fi
+expect_refuted "$tmp/fl/diff_drive.v" "$tmp/fa/diff_drive.v" "$tmp/mut.v" "factored circuit (diff_drive's sel_x0_speech)"
 # And a mutated merger unit (the operands of factor:45:2's difference merge
 # swapped, b - a for a - b) is refuted too.
 "$gapps" emit "${progs[0]}" -o "$tmp/ma" >/dev/null 2>&1
 "$gapps" emit --no-factor "${progs[0]}" -o "$tmp/ml" >/dev/null 2>&1
 v=$(sed -nE 's/^\(module ([a-z_0-9]+)\).*/\1/p' "${progs[0]}")
 merged=$(sed -nE 's/^    wire signed \[7:0\] sel_x0_dif = (t[0-9]+);.*/\1/p' "$tmp/ma/$v.v")
-if [ -z "$merged" ]; then
-  fail "${progs[0]}: no merged dif wire to mutate"
-else
-  sed -E "s/^(    wire signed \[[0-9]+:0\] $merged = )(\{[^}]*\}|[^ ;]+) - (\{[^}]*\}|[^ ;]+);/\1\3 - \2;/" \
-    "$tmp/ma/$v.v" >"$tmp/mm.v"
-  if cmp -s "$tmp/mm.v" "$tmp/ma/$v.v"; then
-    fail "the merger mutation did not apply ($merged is not a difference)"
-  else
-    rc=0
-    "$gapps" equiv --core-only --verilog "$tmp/ml/$v.v" "$tmp/mm.v" >"$tmp/mm.log" 2>&1 || rc=$?
-    if [ "$rc" != 1 ] || ! grep -q "NOT equivalent" "$tmp/mm.log"; then
-      fail "a mutated merger unit was not refuted (exit $rc)"
-      tail -20 "$tmp/mm.log" >&2
-    fi
-  fi
-fi
+[ -n "$merged" ] || fail "${progs[0]}: no merged dif wire to mutate"
+sed -E "s/^(    wire signed \[[0-9]+:0\] ${merged:-none} = )(\{[^}]*\}|[^ ;]+) - (\{[^}]*\}|[^ ;]+);/\1\3 - \2;/" \
+  "$tmp/ma/$v.v" >"$tmp/mm.v"
+expect_refuted "$tmp/ml/$v.v" "$tmp/ma/$v.v" "$tmp/mm.v" "merger unit (${merged:-none}, a difference)"
 finish

@@ -359,6 +359,38 @@ TEST(Factor, MergedFieldsAreMergerUnitsWithTheFlatMeaning) {
   expectSameMeaning(same, 7);
 }
 
+TEST(Factor, AnAssociativeMergeOfAlwaysSetPartsIsABalancedTree) {
+  // (+ a b) over four parts that always set v: ((p1 + p2) + (p3 + p4)), the
+  // value of the left fold; with a part that may leave v unset, the fold.
+  const std::string decls = "(module t) (declare-inputs (x (int 8)) (y (int 8)) (z (int 8)) (u (int 8)))\n"
+                            "(declare-action-vector (v (int 12)) (g (int 8)))\n"
+                            "(defmergeability v (a b) !1)\n(defmerge v (a b) (+ a b))\n";
+  auto two = [](const std::string& in) {
+    return "(if (< " + in + " 0) (do v " + in + ") (if (< " + in + " 50) (do v 7) (do v (shr " + in + " 1))))";
+  };
+  const std::string all = decls + "(top-goal (and " + two("x") + " " + two("y") + " " + two("z") + " " + two("u") + "))";
+  auto c = compile(all);
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  ASSERT_EQ(c->program->products.size(), 1u);
+  ASSERT_EQ(c->program->products[0].merges.size(), 1u);
+  const Node& top = c->program->dag.node(c->program->products[0].merges[0].out);
+  ASSERT_EQ(top.op, Op::Add);
+  EXPECT_EQ(c->program->dag.node(top.args[0]).op, Op::Add);
+  EXPECT_EQ(c->program->dag.node(top.args[1]).op, Op::Add);
+  expectSameMeaning(all, 9);
+  const std::string some = decls + "(top-goal (and " + two("x") + " " + two("y") +
+                           " (if (< z 0) (do v z) (if (< z 9) (do g 1) (do v 2))) " + two("u") + "))";
+  auto d = compile(some);
+  ASSERT_TRUE(d->ok()) << d->diags.render();
+  ASSERT_EQ(d->program->products.size(), 1u);
+  // The fold: the last part's value added to what the first three give, a
+  // choice by whether the third set it.
+  const Node& last = d->program->dag.node(d->program->products[0].merges[0].out);
+  ASSERT_EQ(last.op, Op::Add);
+  EXPECT_EQ(d->program->dag.node(last.args[0]).op, Op::Mux);
+  expectSameMeaning(some, 10);
+}
+
 TEST(Factor, AStringMergeCouplesTheSides) {
   const std::string text = std::string(kMergeDecls) +
                            "(defmergeability s (a b) !1)\n(defmerge s (a b) (if (= a \"x\") b a))\n"
