@@ -83,9 +83,18 @@ size_t expectSameMeaning(const std::string& text, uint64_t seed) {
   return a.products.size();
 }
 
+// Half of them in the sanitizers' run (Debug, ASan): every path of the mix
+// is in the first 60 (products kept and expanded, merger units, regrouped
+// chains), at a quarter of the cost there of the 120.
+#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
+constexpr uint64_t kRandomFactorPrograms = 60;
+#else
+constexpr uint64_t kRandomFactorPrograms = 120;
+#endif
+
 TEST(Factor, RandomProgramsMeanWhatTheirFlatProgramMeans) {
   size_t factored = 0, programs = 0;
-  for (uint64_t seed = 1; seed <= 120; ++seed) {
+  for (uint64_t seed = 1; seed <= kRandomFactorPrograms; ++seed) {
     gen::Options o;
     o.kind = gen::Kind::Factor;
     o.seed = seed;
