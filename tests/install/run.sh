@@ -19,6 +19,11 @@ src=$(cd "${1:?usage: install/run.sh SOURCE_DIR BUILD_DIR}" && pwd)
 build=$(cd "${2:?usage: install/run.sh SOURCE_DIR BUILD_DIR}" && pwd)
 source "$src/tests/lib/tools.sh"
 need verilator cmake strace
+# strace needs ptrace, which some containers forbid: then this check cannot be made here.
+if ! strace -f -qq -o /dev/null true 2>/dev/null; then
+  echo "SKIP: strace cannot trace on this machine (ptrace not permitted)"
+  exit 77
+fi
 fail() {
   echo "FAIL: $*"
   exit 1
