@@ -359,7 +359,8 @@ void Evaluator::buildMerges(const std::vector<uint32_t>& stepOf) {
   };
   range(range, p_.top);
   std::vector<NodeId> stack, got;
-  std::vector<char> seen(dag.size(), 0);
+  std::vector<uint32_t> seen(dag.size(), 0);  // stamped per merge: O(cone) each, not O(DAG)
+  uint32_t stamp = 0;
   for (const Product& pd : p_.products) {
     std::vector<MergeSteps> ms;
     for (const Merge& m : pd.merges) {
@@ -368,12 +369,12 @@ void Evaluator::buildMerges(const std::vector<uint32_t>& stepOf) {
       // right whatever the cones computed before it. O(cone) a vector.
       got.clear();
       stack.assign(1, m.out);
-      std::fill(seen.begin(), seen.end(), 0);
+      ++stamp;
       while (!stack.empty()) {
         NodeId x = stack.back();
         stack.pop_back();
-        if (seen[static_cast<size_t>(x)]) continue;
-        seen[static_cast<size_t>(x)] = 1;
+        if (seen[static_cast<size_t>(x)] == stamp) continue;
+        seen[static_cast<size_t>(x)] = stamp;
         got.push_back(x);
         for (NodeId a : dag.node(x).args) stack.push_back(a);
       }
@@ -387,6 +388,18 @@ void Evaluator::buildMerges(const std::vector<uint32_t>& stepOf) {
     }
     productMerges_.push_back(std::move(ms));
   }
+}
+
+// The item of b the tree chose (its pairs hold a chosen pair), nullptr if none.
+// O(items x chosen pairs).
+const Item* Evaluator::chosenItem(const Block& b, const EvalResult& r) const {
+  for (const Item& k : b.items) {
+    const std::pair<uint32_t, uint32_t> rg =
+        k.kind == Item::PairItem ? std::make_pair(k.index, k.index + 1) : productPairs_[k.index];
+    for (uint32_t c : r.chosen)
+      if (c >= rg.first && c < rg.second) return &k;
+  }
+  return nullptr;
 }
 
 // Field f of item `it` as the tree chose it (r.chosen): its exact value (the
@@ -405,15 +418,7 @@ i128 Evaluator::mergedValue(const Item& it, size_t f, const EvalResult& r, bool*
   i128 first = dflt;
   bool any = false;
   for (size_t m = 0; m < pd.parts.size(); ++m) {
-    // The part's chosen item: the one whose pairs hold a chosen pair.
-    const Item* chosen = nullptr;
-    for (const Item& k : pd.parts[m].items) {
-      const std::pair<uint32_t, uint32_t> rg =
-          k.kind == Item::PairItem ? std::make_pair(k.index, k.index + 1) : productPairs_[k.index];
-      for (uint32_t c : r.chosen)
-        if (c >= rg.first && c < rg.second) chosen = &k;
-      if (chosen) break;
-    }
+    const Item* chosen = chosenItem(pd.parts[m], r);
     bool sm = false;
     const i128 v = chosen ? mergedValue(*chosen, f, r, &sm, inputs) : dflt;
     if (mg && mg->value[m] != kNoNode) {
@@ -511,16 +516,7 @@ void Evaluator::runTree(const std::vector<i128>& inputs, EvalResult& r, bool all
   r.pair = r.error ? -1 : overflow ? -2 : static_cast<int64_t>(flat);
   if (hasMerges_ && !r.error) {
     // Through the tree: a merger unit needs its parts' values, not only the first.
-    const Block& top = p_.top;
-    const Item* item = nullptr;
-    for (const Item& it : top.items) {
-      const std::pair<uint32_t, uint32_t> rg =
-          it.kind == Item::PairItem ? std::make_pair(it.index, it.index + 1) : productPairs_[it.index];
-      if (r.chosen[0] >= rg.first && r.chosen[0] < rg.second) {
-        item = &it;
-        break;
-      }
-    }
+    const Item* item = chosenItem(p_.top, r);
     for (size_t f = 0; f < nf; ++f) {
       bool set = false;
       const i128 v = mergedValue(*item, f, r, &set, inputs);

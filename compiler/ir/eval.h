@@ -128,6 +128,7 @@ private:
   // the parts' chosen values (mergedValue).
   void buildMerges(const std::vector<uint32_t>& stepOf);
   i128 mergedValue(const Item& it, size_t f, const EvalResult& r, bool* set, const std::vector<i128>& inputs);
+  const Item* chosenItem(const Block& b, const EvalResult& r) const;
   struct MergeSteps {
     uint32_t begin = 0, end = 0;  // into mergeSteps_
   };

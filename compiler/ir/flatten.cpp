@@ -42,8 +42,7 @@ struct Flattener {
       if (!dag.isConst(mg->set[m])) with[mg->set[m]] = dag.constBool(a != kNoNode);
     }
     if (!any) return kNoNode;
-    const NodeId r = dag.substitute(mg->out, with, &err);
-    return r;
+    return dag.substitute(mg->out, with, &err);
   }
   std::vector<Combo> block(const Block& b) {
     std::vector<Combo> res;

@@ -282,12 +282,21 @@ void Reducer::finishProduct(const RawPair& it, NodeId c) {
 // body) nodes per merged field, where the cross product has a body per pair.
 bool Reducer::buildMerges(Product& pd, const OriginRec* orig) {
   ExprDag& dag = prog_->dag;
+  std::vector<std::vector<char>> sets;  // per part, the fields it may set: once, not per field
   for (size_t f = 0; f < mod_.fields.size(); ++f) {
     const MergeDef& mf = mod_.merge[f];
     if (!mf.body || mod_.fields[f].type.kind == VType::Str) continue;
+    if (sets.empty())
+      for (const Block& part : pd.parts) sets.push_back(fieldsSetIn(*prog_, part));
     std::vector<size_t> setters;
     for (size_t m = 0; m < pd.parts.size(); ++m)
-      if (fieldsSetIn(*prog_, pd.parts[m])[f]) setters.push_back(m);
+      if (sets[m][f]) setters.push_back(m);
+    // A merge whose node make() refused (a range past 64 bits): reported at the `and`.
+    auto refused = [&](const std::string& err) {
+      diags_.error(orig->formLoc, fmt::format("in the merge of field '{}': {}", mod_.fields[f].name, err),
+                   {{mf.loc, "the field's defmerge"}});
+      return false;
+    };
     if (setters.size() < 2) continue;
     const bool isBool = mod_.fields[f].type.kind == VType::Bool;
     ValueType t = ValueType::boolean();
@@ -330,11 +339,7 @@ bool Reducer::buildMerges(Product& pd, const OriginRec* orig) {
           return l == kNoNode || r == kNoNode ? kNoNode : dag.make(op, {l, r}, &err);
         };
         mg.out = tree(tree, 0, setters.size());
-        if (mg.out == kNoNode) {
-          diags_.error(orig->formLoc, fmt::format("in the merge of field '{}': {}", mod_.fields[f].name, err),
-                       {{mf.loc, "the field's defmerge"}});
-          return false;
-        }
+        if (mg.out == kNoNode) return refused(err);
         pd.merges.push_back(std::move(mg));
         continue;
       }
@@ -349,11 +354,7 @@ bool Reducer::buildMerges(Product& pd, const OriginRec* orig) {
       if (both == kNoNode) return false;  // reported
       NodeId v = dag.make(Op::Mux, {accSet, both, mg.value[m]}, &err);
       if (v != kNoNode) v = dag.make(Op::Mux, {mg.set[m], v, acc}, &err);
-      if (v == kNoNode) {
-        diags_.error(orig->formLoc, fmt::format("in the merge of field '{}': {}", mod_.fields[f].name, err),
-                     {{mf.loc, "the field's defmerge"}});
-        return false;
-      }
+      if (v == kNoNode) return refused(err);
       acc = v;
       accSet = dag.mkOr({accSet, mg.set[m]});
     }

@@ -25,6 +25,13 @@ void collectVars(TermArena& terms, const Term* t, Env env, std::vector<int>& out
   for (const Term* k : t->kids) collectVars(terms, k, env, out);
 }
 
+// The fields some pair of ps may set.
+uint64_t setOf(PairSpan ps) {
+  uint64_t s = 0;
+  for (const RawPair& p : ps) s |= p.set;
+  return s;
+}
+
 void collectVars(TermArena& terms, const Goal* g, Env env, std::vector<int>& out) {
   if (g->ground) return;
   if (g->term) collectVars(terms, g->term, env, out);
@@ -78,10 +85,7 @@ bool Reducer::sameValue(PairSpan ps, size_t f, NodeId* val) {
 }
 
 bool Reducer::independent(PairSpan a, PairSpan b) {
-  uint64_t sa = 0, sb = 0;
-  for (const RawPair& p : a) sa |= p.set;
-  for (const RawPair& q : b) sb |= q.set;
-  for (uint64_t m = sa & sb; m; m &= m - 1) {
+  for (uint64_t m = setOf(a) & setOf(b); m; m &= m - 1) {
     const size_t f = static_cast<size_t>(__builtin_ctzll(m));
     // A merge function is a merger unit over the chosen values (Merge in
     // program.h), for int and bool fields; a string field's merge couples
@@ -120,14 +124,13 @@ Res Reducer::makeProduct(Res sa, Res sb, uint64_t flat, size_t pairs, const Orig
   rec->base = env;
   rec->flatOrigin = orig;
   rec->goal = g;
-  uint64_t set = 0;  // an item's set bits are those of everything below it
   // An n-ary `and` folds left into nested products; a side that is itself one
   // unconditional product under the same environment gives its parts instead,
-  // so that (and A B C) is one product of three (the merge, the leftmost
-  // value, is associative).
-  uint64_t setA = 0, setB = 0;
-  for (const RawPair& p : view(conds_, sa)) setA |= p.set;
-  for (const RawPair& p : view(conds_, sb)) setB |= p.set;
+  // so that (and A B C) is one product of three (the default merge, the
+  // leftmost value, is associative, and a merge function folds left over the
+  // parts as (and (and A B) C) does; a right side stays whole below).
+  const uint64_t setA = setOf(view(conds_, sa)), setB = setOf(view(conds_, sb));
+  const uint64_t set = setA | setB;  // an item's set bits are those of everything below it
   // A merge function need not be associative: merge(a, merge(b, c)) is the
   // right side kept whole where a field with one is set on both sides.
   bool flattenRight = true;
@@ -135,7 +138,6 @@ Res Reducer::makeProduct(Res sa, Res sb, uint64_t flat, size_t pairs, const Orig
     if (mod_.merge[static_cast<size_t>(__builtin_ctzll(m))].body) flattenRight = false;
   auto addSide = [&](Res r, bool flatten) {
     const PairSpan ps = view(conds_, r);
-    for (const RawPair& p : ps) set |= p.set;
     if (flatten && ps.n == 1) {
       const RawPair& p = *ps.begin();
       if (isProduct(p) && p.cond == trueNode_ && p.env == env && p.origin->product->base == env) {
@@ -303,12 +305,6 @@ std::vector<T> joined(const std::vector<T>& a, const std::vector<T>& b) {
   std::vector<T> out;
   std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
   return out;
-}
-
-uint64_t setOf(PairSpan ps) {
-  uint64_t s = 0;
-  for (const RawPair& p : ps) s |= p.set;
-  return s;
 }
 
 // A copy of a program to hand on (a sequence by pointer, a vector by value),

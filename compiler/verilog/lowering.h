@@ -24,8 +24,6 @@ public:
   std::string ref(NodeId x);
   // The wire of a node, as an assignment's target (a merger unit's Op::Chosen leaf).
   std::string wireOf(NodeId x) const { return wireName(x); }
-  // x has a wire (some output depends on it).
-  bool hasWire(NodeId x) const { return wire_[static_cast<size_t>(x)] != 0; }
   // A string node as field f's table index.
   std::string fieldRef(NodeId x, size_t f);
   // Bits hi..lo (hi >= lo >= 0) of x's value in infinite two's complement.

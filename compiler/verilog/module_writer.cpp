@@ -352,9 +352,10 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
       s += blockSelector(pd.parts[m], fmt::format("{}{}_", q, m + 1), partOut[m], partNeed[m], partW);
     }
     // The slices of a part's selected data: its fields in order, then its set bits.
+    auto partFw = [&](size_t f) { return partW[f] ? partW[f] : fieldPortWidth(p_, f); };
     auto partWidth = [&](size_t m) {
       int w = static_cast<int>(partNeed[m].size());
-      for (size_t f : partOut[m]) w += partW[f] ? partW[f] : fieldPortWidth(p_, f);
+      for (size_t f : partOut[m]) w += partFw(f);
       return w;
     };
     auto slice = [&](size_t m, int hi, int w) {
@@ -366,9 +367,9 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
       int hi = partWidth(m) - 1;
       for (size_t g : partOut[m]) {
         if (g == f) break;
-        hi -= partW[g] ? partW[g] : fieldPortWidth(p_, g);
+        hi -= partFw(g);
       }
-      return slice(m, hi, partW[f] ? partW[f] : fieldPortWidth(p_, f));
+      return slice(m, hi, partFw(f));
     };
     auto setBit = [&](size_t m, size_t f) {
       const auto& pn = partNeed[m];
@@ -391,9 +392,9 @@ std::string ModuleWriter::blockSelector(const Block& b, const std::string& prefi
         const bool sets_ = sets[m][mg.field];
         const int lw = isBool(mg.field) ? 1 : dag_.node(mg.value[m]).type.width;
         const std::string dv = isBool(mg.field) ? defaultLit(mg.field) : constBits(fields()[mg.field].dflt, lw - 1, 0);
-        if (low_.hasWire(mg.value[m]))
-          s += fmt::format("    assign {} = {};\n", low_.wireOf(mg.value[m]), sets_ ? fieldSlice(m, mg.field) : dv);
-        if (!dag_.isConst(mg.set[m]) && low_.hasWire(mg.set[m]))
+        // Every leaf has a wire (ExprLowering::demand), read or not.
+        s += fmt::format("    assign {} = {};\n", low_.wireOf(mg.value[m]), sets_ ? fieldSlice(m, mg.field) : dv);
+        if (!dag_.isConst(mg.set[m]))
           s += fmt::format("    assign {} = {};\n", low_.wireOf(mg.set[m]), sets_ ? setBit(m, mg.field) : "1'b0");
       }
     }
