@@ -26,10 +26,10 @@ function(gapps_library name)
 endfunction()
 
 gapps_library(gapps_support
-  SOURCES support/source.cpp support/int128.cpp support/output.cpp
+  SOURCES support/source.cpp support/int128.cpp support/output.cpp support/suggest.cpp
   PUBLIC fmt::fmt)
 gapps_library(gapps_ir
-  SOURCES ir/term.cpp ir/goal.cpp ir/module.cpp ir/ops.cpp ir/expr.cpp ir/program.cpp ir/flatten.cpp ir/eval.cpp
+  SOURCES ir/term.cpp ir/goal.cpp ir/module.cpp ir/names.cpp ir/ops.cpp ir/expr.cpp ir/program.cpp ir/flatten.cpp ir/eval.cpp
   PUBLIC gapps_support absl::flat_hash_map absl::flat_hash_set absl::hash absl::inlined_vector)
 gapps_library(gapps_frontend
   SOURCES frontend/reader.cpp frontend/frontend.cpp frontend/declarations.cpp frontend/syntax.cpp

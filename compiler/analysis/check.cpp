@@ -394,7 +394,7 @@ std::string formatCheck(const Program& p, const SourceManager& sm, const CheckRe
   }
   for (const EmptyGoal& e : r.emptyGoals)
     out += fmt::format("{}: warning: the goal '{}' reduced to nothing: {}\n", sm.format(e.loc), e.goal,
-                       e.noRule ? "no rule matches it" : "its rules gave no pair (every combination was unmergeable)");
+                       e.noRule ? "no rule matches it" : !e.why.empty() ? e.why : "its rules gave no pair");
   for (const std::string& e : r.internalErrors) out += fmt::format("gapps: internal error: {}\n", e);
   const char* comp = r.complete == Verdict::Holds   ? "complete"
                      : r.complete == Verdict::Fails ? "incomplete"

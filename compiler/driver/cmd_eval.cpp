@@ -8,6 +8,7 @@
 
 #include "ir/eval.h"
 #include "driver/commands.h"
+#include "support/suggest.h"
 
 namespace gapps::driver {
 
@@ -24,6 +25,19 @@ std::string pairField(const EvalResult& r) {
   return t + ")";
 }
 
+
+// What a name that is not an input may have meant: the near inputs, or the
+// word that a field is an output (eval sets inputs only).
+std::string inputHint(const Program& p, const std::string& name) {
+  if (p.module->fieldIndex(name) >= 0) return ": it is an action field, an output of the program";
+  std::vector<std::string> inputs = p.inputNames();
+  std::string hint = didYouMean(name, inputs);
+  if (!hint.empty()) return hint;
+  std::string all;
+  for (size_t k = 0; k < inputs.size() && k < 12; ++k) all += (all.empty() ? "" : ", ") + inputs[k];
+  if (inputs.size() > 12) all += fmt::format(", ... {} in all", inputs.size());
+  return fmt::format(" (inputs: {})", all.empty() ? "none" : all);
+}
 
 struct EvalOptions {
   CommonOptions common;
@@ -63,7 +77,8 @@ int runOne(const Program& p, const EvalOptions& o) {
     std::string name = a.substr(0, eq);
     int i = p.module->inputIndex(name);
     if (i < 0) {
-      std::cerr << fmt::format("gapps eval: '{}' is not an input of '{}'\n", name, p.module->name);
+      std::cerr << fmt::format("gapps eval: '{}' is not an input of '{}'{}\n", name, p.module->name,
+                               inputHint(p, name));
       bad = true;
       continue;
     }
@@ -105,7 +120,8 @@ int runCsv(const Program& p, const std::string& path) {
   for (size_t c = 0; c < header.size(); ++c) {
     int i = p.module->inputIndex(header[c]);
     if (i < 0) {
-      std::cerr << fmt::format("{}:1:{}: error: '{}' is not an input of '{}'\n", path, c + 1, header[c], p.module->name);
+      std::cerr << fmt::format("{}:1:{}: error: '{}' is not an input of '{}'{}\n", path, c + 1, header[c],
+                               p.module->name, inputHint(p, header[c]));
       return 1;
     }
     col.push_back(i);

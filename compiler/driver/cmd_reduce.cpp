@@ -11,13 +11,16 @@ void registerReduce(CLI::App& app, int& exitCode) {
   auto opts = std::make_shared<CommonOptions>();
   auto optimize = std::make_shared<bool>(false);
   auto flat = std::make_shared<bool>(false);
+  auto print = std::make_shared<PrintOptions>();
   CLI::App* sub = app.add_subcommand("reduce", "reduce a program to its condition-action pairs and print them");
   addCommonOptions(sub, *opts);
   sub->add_flag("-O,--optimize", *optimize, "print the program -O makes (dead pairs and implied conjuncts dropped)");
   sub->add_flag("--flat", *flat,
                 "print the flat list of a factored program: every combination of every product's parts, in "
                 "LANGUAGE.md's order (the indices `gapps eval` gives), subject to --max-pairs");
-  sub->callback([opts, optimize, flat, &exitCode] {
+  sub->add_flag("--all-fields", print->allFields,
+                "show every field of each pair, `_` where the pair leaves it unset (default: the fields it sets)");
+  sub->callback([opts, optimize, flat, print, &exitCode] {
     CompiledProgram c = compileOrReport(*opts, *optimize);
     if (!c.ok()) {
       exitCode = 1;
@@ -31,11 +34,11 @@ void registerReduce(CLI::App& app, int& exitCode) {
         exitCode = 1;
         return;
       }
-      std::cout << printProgram(listed, c.sources());
+      std::cout << printProgram(listed, c.sources(), *print);
       exitCode = 0;
       return;
     }
-    std::cout << printProgram(c.design(), c.sources());
+    std::cout << printProgram(c.design(), c.sources(), *print);
     exitCode = 0;
   });
 }

@@ -12,6 +12,7 @@
 
 #include "frontend/frontend_impl.h"
 #include "ir/ops.h"
+#include "support/suggest.h"
 
 namespace gapps::front {
 
@@ -60,8 +61,11 @@ bool FrontEnd::parseType(const SExpr* t, TypeSpec& out, bool allowString) {
   if (t->isSym("uint"))
     diags_.error(t->loc, "unknown type 'uint': write (uint N) with a width N");
   else
-    diags_.error(t->loc, fmt::format("unknown type '{}': expected bool, int, (int N), (uint N){}", toString(t),
-                                     allowString ? " or string" : ""));
+    diags_.error(t->loc, fmt::format("unknown type '{}': expected bool, int, (int N), (uint N){}{}", toString(t),
+                                     allowString ? " or string" : "",
+                                     t->isSym() ? didYouMean(t->text, allowString ? std::vector<std::string>{"bool", "int", "string"}
+                                                                                  : std::vector<std::string>{"bool", "int"})
+                                                : std::string()));
   return false;
 }
 
@@ -126,8 +130,7 @@ bool FrontEnd::parseDefault(const SExpr* v, FieldDecl& fd) {
   } else if (e->isSym("true") || e->isSym("false")) {
     isBool = true;
     bv = e->isSym("true");
-  } else if (e->isSym() && consts_.count(e->text)) {
-    const Term* c = consts_[e->text].value;
+  } else if (const Term* c = e->isSym() ? readConst(e->text) : nullptr) {
     if (c->kind == TermKind::Int) {
       isInt = true;
       iv = c->ival;
@@ -164,8 +167,24 @@ bool FrontEnd::parseDefault(const SExpr* v, FieldDecl& fd) {
   return false;
 }
 
+const Term* FrontEnd::readConst(const std::string& name) {
+  auto it = consts_.find(name);
+  if (it == consts_.end()) return nullptr;
+  mod_.consts[name].read = true;
+  return it->second.value;
+}
+
+bool FrontEnd::trailingUnused(const SExpr* f, size_t* n) {
+  *n = f->size();
+  if (*n < 2 || !f->kids[*n - 1]->isSym(":unused")) return false;
+  --*n;
+  return true;
+}
+
 void FrontEnd::defconst(const SExpr* f) {
-  if (f->size() != 3) {
+  size_t size;
+  const bool quiet = trailingUnused(f, &size);
+  if (size != 3) {
     diags_.error(f->loc, "'defconst' takes a name and a value: (defconst NAME VALUE)");
     return;
   }
@@ -177,8 +196,8 @@ void FrontEnd::defconst(const SExpr* f) {
     val = terms_.integer(v->ival, v->loc);
   else if (v->isSym("true") || v->isSym("false"))
     val = terms_.sym(v->text, v->loc);
-  else if (v->isSym() && consts_.count(v->text))
-    val = consts_[v->text].value;
+  else if (v->isSym())
+    val = readConst(v->text);
   if (!val) {
     diags_.error(v->loc, "a constant's value is an integer, true or false, or an earlier constant");
     return;
@@ -187,7 +206,7 @@ void FrontEnd::defconst(const SExpr* f) {
     diags_.error(f->kids[1]->loc, fmt::format("constant '{}' defined twice", n), {{consts_[n].loc, "first defined here"}});
     return;
   }
-  consts_[n] = {n, val, f->kids[1]->loc};
+  consts_[n] = {n, val, f->kids[1]->loc, quiet};
   mod_.consts[n] = consts_[n];
 }
 
@@ -202,7 +221,9 @@ bool FrontEnd::mentions(const SExpr* e, const std::string& name) {
 }
 
 void FrontEnd::defrex(const SExpr* f) {
-  if (f->size() != 3 || !f->kids[1]->isList() || f->kids[1]->size() < 1 || !f->kids[1]->kids[0]->isSym()) {
+  size_t size;
+  const bool quiet = trailingUnused(f, &size);
+  if (size != 3 || !f->kids[1]->isList() || f->kids[1]->size() < 1 || !f->kids[1]->kids[0]->isSym()) {
     diags_.error(f->loc, "'defrex' takes a head and a body: (defrex (NAME ARG...) BODY)");
     return;
   }
@@ -211,6 +232,7 @@ void FrontEnd::defrex(const SExpr* f) {
   d.name = head->kids[0]->text;
   d.loc = f->loc;
   d.headText = toString(head);
+  d.unusedOk = quiet;
   if (findRexOp(d.name) || d.name == "true" || d.name == "false") {
     diags_.error(head->kids[0]->loc, fmt::format("'{}' is a built-in operator and cannot be redefined", d.name));
     return;
@@ -227,6 +249,7 @@ void FrontEnd::defrex(const SExpr* f) {
       d.isParam.push_back(false);
     }
   }
+  scope.defrexBody = true;
   d.body = rex(body, scope);
   d.nvars = scope.next;
   mod_.rexdefs[d.name].push_back(std::move(d));
@@ -264,13 +287,16 @@ bool FrontEnd::parseHead(const SExpr* h, Scope& scope, GoalHead& out) {
 }
 
 void FrontEnd::defgoalr(const SExpr* f) {
-  if (f->size() != 3) {
+  size_t size;
+  const bool quiet = trailingUnused(f, &size);
+  if (size != 3) {
     diags_.error(f->loc, "'defgoalr' takes a head and a body: (defgoalr HEAD GOAL)");
     return;
   }
   GoalRule r;
   r.loc = f->loc;
   r.headText = toString(f->kids[1]);
+  r.unusedOk = quiet;
   Scope scope;
   const SExpr* h = f->kids[1];
   if (h->head() == "and") {

@@ -20,6 +20,7 @@
 
 #include "frontend/frontend.h"
 #include "frontend/frontend_impl.h"
+#include "support/suggest.h"
 
 namespace gapps::front {
 
@@ -32,6 +33,10 @@ Module FrontEnd::run(int mainFile, const std::string& path) {
   std::vector<std::string> stack = {canonical(path)};
   included_.insert(stack.back());
   expand(mainFile, forms, stack);
+  // A bracket error leaves the structure of the rest unknown: checking the
+  // forms would report what the lost bracket did (a form cut short, no
+  // top-goal), not what the user wrote. The reader's error says it all.
+  if (broken_) return std::move(mod_);
   pass1(forms);
   pass2(forms);
   if (!sawTopGoal_) diags_.error(Loc{mainFile, 1, 1, 0}, "the program has no 'top-goal'");
@@ -76,7 +81,11 @@ std::string FrontEnd::canonical(const std::string& p) {
 }
 
 void FrontEnd::expand(int file, std::vector<const SExpr*>& out, std::vector<std::string>& stack) {
-  for (const SExpr* f : readForms(file, sm_, sarena_, diags_)) {
+  bool broken = false;
+  std::vector<const SExpr*> read = readForms(file, sm_, sarena_, diags_, &broken);
+  broken_ = broken_ || broken;
+  for (const SExpr* f : read) {
+    if (broken_) return;  // an include read so far had a bracket error: nothing more is checked
     if (f->head() != "include") {
       out.push_back(f);
       continue;
@@ -149,8 +158,11 @@ void FrontEnd::pass2(const std::vector<const SExpr*>& forms) {
     else if (f->isList())
       diags_.error(f->loc, fmt::format("unknown top-level form '{}': expected module, declare-inputs, "
                                        "declare-action-vector, defconst, defrex, defgoalr, "
-                                       "defmergeability, defmerge, top-goal or include",
-                                       h.empty() ? toString(f) : h));
+                                       "defmergeability, defmerge, top-goal or include{}",
+                                       h.empty() ? toString(f) : h,
+                                       didYouMean(h, {"module", "declare-inputs", "declare-action-vector", "defconst",
+                                                      "defrex", "defgoalr", "defmergeability", "defmerge", "top-goal",
+                                                      "include"})));
     else
       diags_.error(f->loc, fmt::format("unexpected '{}' at top level: every top-level form is a list", toString(f)));
   }

@@ -14,6 +14,7 @@
 
 #include "frontend/sexpr.h"
 #include "ir/module.h"
+#include "ir/names.h"
 #include "support/source.h"
 
 namespace gapps::front {
@@ -23,6 +24,7 @@ struct Scope {
   std::map<std::string, int> vars;    // ?x -> template variable
   std::map<std::string, int> params;  // Rex parameter -> template variable
   int next = 0;
+  bool defrexBody = false;  // a field read here is decided at each call (ir/names.h)
   int var(const std::string& n) {
     auto it = vars.find(n);
     if (it != vars.end()) return it->second;
@@ -57,6 +59,11 @@ private:
   void declareFields(const SExpr* f);
   bool parseDefault(const SExpr* v, FieldDecl& fd);
   void defconst(const SExpr* f);
+  // The value of the constant `name`, marked read (the reducer warns of one
+  // never read); nullptr if there is none.
+  const Term* readConst(const std::string& name);
+  // A form ending in `:unused` (docs/language.md): true, *n its size without it.
+  static bool trailingUnused(const SExpr* f, size_t* n);
   static bool mentions(const SExpr* e, const std::string& name);
   void defrex(const SExpr* f);
   bool parseHead(const SExpr* h, Scope& scope, GoalHead& out);
@@ -74,7 +81,8 @@ private:
   // A symbol bound in this scope: a ?variable, a Rex parameter or a defconst
   // (its value); nullptr for any other symbol.
   const Term* boundSymbol(const SExpr* e, Scope& scope);
-  std::string scopeList(const Scope& s);
+  // The scope of a name read in Rex (ir/names.h): the parameters here and the defrex names.
+  RexNameScope nameScope(const Scope& s) const;
   const Goal* goal(const SExpr* e, Scope& scope);
 
   SourceManager& sm_;
@@ -90,6 +98,7 @@ private:
   std::set<std::string> rexNames_;
   std::set<std::string> included_;
   bool sawTopGoal_ = false;
+  bool broken_ = false;  // a file read had a bracket error (readForms): no form is checked
 };
 
 }  // namespace gapps::front

@@ -2,9 +2,21 @@
 //
 // One pass over the bytes with an explicit stack of open lists, so input nesting
 // costs heap, not C++ stack; O(n) in the file size. Error recovery: on a bad token
-// the reader reports it and goes on; on a bracket mismatch it reports both places.
+// the reader reports it and goes on; a bracket error (a close that matches no
+// open list or the wrong kind, a list never closed) ends the file's reading
+// there, since what follows no longer has a known structure: the front end
+// then checks nothing more (no cascade of errors from one lost bracket).
+//
+// A list never closed is usually a close lost inside it, many lines before
+// the end of the file. Lisp indentation says where: a line's first element
+// stands to the right of the brackets that enclose it, so the first line that
+// starts no further right than a list still open there (and opened on an
+// earlier line) is where that list should have closed. The reader keeps the
+// first such line since the last top-level form ended, in O(log depth) a line
+// (the open lists' opening columns as a running maximum, searched by bisection).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 
@@ -79,8 +91,16 @@ public:
     struct Open {
       SExpr* list;
       size_t start;
+      int32_t maxCol;  // the largest opening column of this list and those enclosing it
     };
     std::vector<Open> stack;
+    // The first line (its first element) indented no deeper than a list still
+    // open there, and that list: where a lost close most likely belongs.
+    struct Suspect {
+      Loc line;
+      const SExpr* list = nullptr;
+    } suspect;
+    int32_t lastLine = 0;  // the line of the last element or bracket read
     std::vector<const SExpr*> open;
     auto emit = [&](SExpr* e) {
       if (stack.empty())
@@ -101,6 +121,13 @@ public:
       if (diags_.tooMany()) throw FatalError{};
       unsigned char c = text_[pos_];
       Loc loc = here();
+      if (loc.line != lastLine && c != ')' && c != ']' && !stack.empty() && !suspect.list &&
+          stack.back().maxCol >= loc.col) {
+        // The outermost open list whose '(' is at this column or right of it.
+        auto it = std::partition_point(stack.begin(), stack.end(), [&](const Open& o) { return o.maxCol < loc.col; });
+        suspect = {loc, it->list};
+      }
+      lastLine = loc.line;
       if (c == '(' || c == '[') {
         if (static_cast<int>(stack.size()) >= kMaxNesting) {
           diags_.error(loc, fmt::format("lists nested deeper than {} levels", kMaxNesting));
@@ -109,14 +136,15 @@ public:
         SExpr* l = arena_.make(SExprKind::List, loc);
         l->square = c == '[';
         advance();
-        stack.push_back({l, open.size()});
+        stack.push_back({l, open.size(), std::max(loc.col, stack.empty() ? 0 : stack.back().maxCol)});
         continue;
       }
       if (c == ')' || c == ']') {
         advance();
         if (stack.empty()) {
           diags_.error(loc, fmt::format("unexpected '{}' with no open list", static_cast<char>(c)));
-          continue;
+          broken_ = true;
+          return top;
         }
         SExpr* l = stack.back().list;
         bool wantSquare = l->square;
@@ -125,25 +153,59 @@ public:
                        fmt::format("'{}' closes a list opened with '{}'", static_cast<char>(c),
                                    wantSquare ? '[' : '('),
                        {{l->loc, "the list opened here"}});
+          broken_ = true;
+          return top;
         }
         emit(close());
+        if (stack.empty()) suspect = {};  // a top-level form ended: its lines are past
         continue;
       }
       SExpr* atom = readAtom();
       if (atom) emit(atom);
     }
     if (!stack.empty()) {
-      const SExpr* l = stack.back().list;
-      diags_.error(l->loc, fmt::format("unterminated list: '{}' is never closed", l->square ? '[' : '('),
-                   {{here(), "the file ends here"}});
-      // The outermost unclosed list is still handed on: later checks may find more.
-      while (stack.size() > 1) open.push_back(close());
-      top.push_back(close());
+      unterminated(stack.front().list, stack.back().list, suspect.list, suspect.line);
+      broken_ = true;
     }
     return top;
   }
 
+  bool broken() const { return broken_; }
+
 private:
+  // '(' or '[', and the head symbol of the list if it has one: "the '(' of 'defgoalr'".
+  static std::string bracketOf(const SExpr* l, bool open) {
+    std::string b = l->square ? (open ? "[" : "]") : (open ? "(" : ")");
+    return b;
+  }
+  std::string describe(const SExpr* l) const {
+    std::string s = fmt::format("the '{}'", bracketOf(l, true));
+    // The list's elements are not gathered yet (it is open): its head is read from the text.
+    size_t p = static_cast<size_t>(l->loc.offset) + 1;
+    size_t b = p;
+    while (p < text_.size() && isSymbolChar(static_cast<unsigned char>(text_[p]))) ++p;
+    if (p > b && p - b <= 40) s += fmt::format(" of '{}'", text_.substr(b, p - b));
+    return s;
+  }
+  // The error for the lists left open at the end of the file, `outer` the
+  // outermost and `inner` the innermost; `list`, if not null, the list still
+  // open at `line` that this line is indented as a sibling of (the banner).
+  void unterminated(const SExpr* outer, const SExpr* inner, const SExpr* list, Loc line) {
+    if (!list) {
+      diags_.error(inner->loc, fmt::format("unterminated list: {} opened here is never closed", describe(inner)),
+                   {{here(), "the file ends here"}});
+      return;
+    }
+    std::vector<std::pair<Loc, std::string>> notes;
+    if (list != outer) notes.push_back({list->loc, fmt::format("{} opened here", describe(list))});
+    notes.push_back({outer->loc, fmt::format("so {} opened here is never closed: the file ends inside it", describe(outer))});
+    diags_.error(line,
+                 fmt::format("unterminated list: a '{}' is probably missing before this line: it starts no further "
+                             "right than {} at {}:{}, which is still open here",
+                             bracketOf(list, false), describe(list), list->loc.line, list->loc.col),
+                 notes);
+  }
+
   Loc here() const { return Loc{file_, line_, col_, static_cast<int32_t>(pos_)}; }
   void advance() {
     if (text_[pos_] == '\n') {
@@ -300,14 +362,18 @@ private:
   SExprArena& arena_;
   DiagEngine& diags_;
   size_t pos_ = 0;
+  bool broken_ = false;  // a bracket error ended the reading
   int32_t line_ = 1;
   int32_t col_ = 1;
 };
 }  // namespace
 
-std::vector<const SExpr*> readForms(int fileIndex, const SourceManager& sm, SExprArena& arena,
-                                    DiagEngine& diags) {
-  return Reader(fileIndex, sm, arena, diags).run();
+std::vector<const SExpr*> readForms(int fileIndex, const SourceManager& sm, SExprArena& arena, DiagEngine& diags,
+                                    bool* broken) {
+  Reader r(fileIndex, sm, arena, diags);
+  std::vector<const SExpr*> forms = r.run();
+  if (broken) *broken = r.broken();
+  return forms;
 }
 
 }  // namespace gapps

@@ -60,10 +60,13 @@ private:
 };
 
 // Reads every top-level form of a file's text. Errors go to `diags`; the reader
-// recovers at the next top-level form. Iterative: nesting depth is limited to
+// goes on after a bad token, and stops at a bracket error (a close with no open
+// list or of the wrong kind, a list never closed: its error says where a lost
+// close most likely was), setting *broken: the forms before it are returned,
+// and nothing after it means anything. Iterative: nesting depth is limited to
 // kMaxNesting with a located error, never by the C++ stack.
 constexpr int kMaxNesting = 1000;
-std::vector<const SExpr*> readForms(int fileIndex, const SourceManager& sm, SExprArena& arena,
-                                    DiagEngine& diags);
+std::vector<const SExpr*> readForms(int fileIndex, const SourceManager& sm, SExprArena& arena, DiagEngine& diags,
+                                    bool* broken = nullptr);
 
 }  // namespace gapps

@@ -10,7 +10,9 @@
 #include <sstream>
 
 #include "frontend/frontend_impl.h"
+#include "ir/names.h"
 #include "ir/ops.h"
+#include "support/suggest.h"
 
 namespace gapps::front {
 
@@ -27,8 +29,13 @@ int FrontEnd::fieldRef(const SExpr* e) {
     int i = mod_.fieldIndex(e->text);
     if (i >= 0) return i;
     std::string names;
-    for (const auto& fd : mod_.fields) names += (names.empty() ? "'" : ", '") + fd.name + "'";
-    diags_.error(e->loc, fmt::format("unknown action field '{}' (fields: {})", e->text, names.empty() ? "none" : names));
+    std::vector<std::string> fields;
+    for (const auto& fd : mod_.fields) {
+      names += (names.empty() ? "'" : ", '") + fd.name + "'";
+      fields.push_back(fd.name);
+    }
+    diags_.error(e->loc, fmt::format("unknown action field '{}' (fields: {}){}", e->text, names.empty() ? "none" : names,
+                                     didYouMean(e->text, fields)));
     return -1;
   }
   diags_.error(e->loc, fmt::format("expected an action field name or index, found '{}'", toString(e)));
@@ -71,8 +78,7 @@ const Term* FrontEnd::boundSymbol(const SExpr* e, Scope& scope) {
   const std::string& n = e->text;
   if (n[0] == '?') return terms_.var(scope.var(n), terms_.intern(n), e->loc);
   if (auto it = scope.params.find(n); it != scope.params.end()) return terms_.var(it->second, terms_.intern(n), e->loc);
-  if (auto it = consts_.find(n); it != consts_.end()) {
-    const Term* v = it->second.value;
+  if (const Term* v = readConst(n)) {
     return v->kind == TermKind::Int ? terms_.integer(v->ival, e->loc) : terms_.sym(*v->name, e->loc);
   }
   return nullptr;
@@ -88,12 +94,10 @@ const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
     case SExprKind::Symbol: {
       const std::string& n = e->text;
       if (const Term* b = boundSymbol(e, scope)) return b;
-      if (n == "true" || n == "false" || mod_.inputIndex(n) >= 0) return terms_.sym(n, e->loc);
-      if (rexNames_.count(n))
-        diags_.error(e->loc, fmt::format("'{}' is a function: call it as ({} ...)", n, n));
-      else
-        diags_.error(e->loc, fmt::format("unknown name '{}': not an input, constant or Rex parameter in scope{}", n,
-                                         scopeList(scope)));
+      // The one lookup of a name read in Rex (ir/names.h), as the lowering does after expansion.
+      RexNameLookup l = lookupRexName(mod_, n, nameScope(scope));
+      if (l.ok()) return terms_.sym(n, e->loc);
+      diags_.error(e->loc, l.error);
       return terms_.integer(0, e->loc);
     }
     case SExprKind::List: {
@@ -117,7 +121,7 @@ const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
         if (goalFormOf(op) && op != "and" && op != "or" && op != "not" && op != "if")
           diags_.error(e->loc, fmt::format("'{}' is a goal form, not a Rex expression", op));
         else
-          diags_.error(e->kids[0]->loc, fmt::format("unknown function '{}': not a built-in operator or a defrex", op));
+          diags_.error(e->kids[0]->loc, unknownFunctionMessage(op, nameScope(scope)));
         return terms_.integer(0, e->loc);
       }
       std::vector<const Term*> kids = {terms_.sym(op, e->kids[0]->loc)};
@@ -149,15 +153,12 @@ const Term* FrontEnd::callArg(const SExpr* e, Scope& scope) {
   return rex(e, scope);
 }
 
-std::string FrontEnd::scopeList(const Scope& s) {
-  if (s.params.empty()) return "";
-  std::string out = " (parameters here: ";
-  bool first = true;
-  for (const auto& [n, v] : s.params) {
-    out += (first ? "'" : ", '") + n + "'";
-    first = false;
-  }
-  return out + ")";
+RexNameScope FrontEnd::nameScope(const Scope& s) const {
+  RexNameScope out;
+  for (const auto& [n, v] : s.params) out.params.push_back(n);
+  out.functions = &rexNames_;
+  out.fieldsAtCall = s.defrexBody;
+  return out;
 }
 
 // A goal expression, normalized, as a goal tree (goal.h): an n-ary and folded
@@ -242,8 +243,9 @@ const Goal* FrontEnd::goal(const SExpr* e, Scope& scope) {
     return goals.achGoal(h == "maint", t, terms_);
   }
   diags_.error(e->kids[0]->loc, fmt::format("unknown goal form '{}': expected do, and, or, not, if, ach, maint, "
-                                            "prio or prio-and",
-                                            h));
+                                            "prio or prio-and{}",
+                                            h, didYouMean(h, {"do", "and", "or", "not", "if", "ach", "maint", "prio",
+                                                              "prio-and"})));
   return nullptr;
 }
 

@@ -151,7 +151,7 @@ namespace {
 
 // Appends g's text to out; stops once out is longer than `limit`, so that what
 // it holds then is the first `limit` bytes or more of the whole text.
-void print(const Goal* g, bool user, std::string& out, size_t limit) {
+void print(const Goal* g, bool user, std::string& out, size_t limit, const std::vector<std::string>* fields) {
   if (out.size() > limit) return;
   const char* name = goalFormName(g->form);
   switch (g->form) {
@@ -163,7 +163,8 @@ void print(const Goal* g, bool user, std::string& out, size_t limit) {
         out += toString(g->term, limit);
       return;
     case GoalForm::Do:
-      out += "(do " + toString(i128{g->field}) + " " + toString(g->term, limit) + ")";
+      out += "(do " + (fields && g->field < fields->size() ? (*fields)[g->field] : toString(i128{g->field})) + " " +
+             toString(g->term, limit) + ")";
       return;
     case GoalForm::If:
       out += "(if " + toString(g->term, limit);
@@ -174,7 +175,7 @@ void print(const Goal* g, bool user, std::string& out, size_t limit) {
   for (const Goal* k : *g) {
     if (out.size() > limit) break;
     out += ' ';
-    print(k, user, out, limit);
+    print(k, user, out, limit, fields);
   }
   out += ')';
 }
@@ -183,13 +184,13 @@ void print(const Goal* g, bool user, std::string& out, size_t limit) {
 
 std::string toString(const Goal* g, size_t limit) {
   std::string s;
-  print(g, false, s, limit);
+  print(g, false, s, limit, nullptr);
   return s;
 }
 
-std::string goalText(const Goal* g, size_t limit) {
+std::string goalText(const Goal* g, size_t limit, const std::vector<std::string>* fieldNames) {
   std::string s;
-  print(g, true, s, limit);
+  print(g, true, s, limit, fieldNames);
   return s;
 }
 

@@ -102,7 +102,8 @@ private:
 // `limit`: the text may stop once it is longer than that (O(limit)).
 std::string toString(const Goal* g, size_t limit = SIZE_MAX);
 // The goal as the user wrote it: (ach P) for an ach without Rex arguments, at
-// any depth of and, or, not, prio and prio-and (an if or do prints as its term).
-std::string goalText(const Goal* g, size_t limit = SIZE_MAX);
+// any depth of and, or, not, prio and prio-and (an if or do prints as its term,
+// a do's field by its name when fieldNames are given, else by its index).
+std::string goalText(const Goal* g, size_t limit = SIZE_MAX, const std::vector<std::string>* fieldNames = nullptr);
 
 }  // namespace gapps

@@ -51,6 +51,8 @@ struct ConstDecl {
   std::string name;
   const Term* value;  // Int term, or the symbol true/false
   Loc loc;
+  bool unusedOk = false;  // written `:unused`: no warning if it is never read
+  bool read = false;      // the front end substituted it somewhere
 };
 
 // (defrex (NAME ARG...) BODY)
@@ -62,6 +64,7 @@ struct RexDef {
   int nvars;
   Loc loc;
   std::string headText;
+  bool unusedOk = false;  // written `:unused`: no warning if no call reaches it
 };
 
 // A goal head: (ach PAT PARAMS) or (maint PAT PARAMS).
@@ -77,6 +80,7 @@ struct GoalRule {
   int nvars;
   Loc loc;
   std::string headText;
+  bool unusedOk = false;  // written `:unused`: no warning if no goal uses it
 };
 
 // (defmergeability FIELD (v1 v2) BODY) and (defmerge FIELD (v1 v2) BODY):

@@ -20,7 +20,7 @@ int Program::stringIndex(size_t field, const std::string& s) const {
   return -1;
 }
 
-std::string printProgram(const Program& p, const SourceManager& sm) {
+std::string printProgram(const Program& p, const SourceManager& sm, const PrintOptions& opts) {
   const ExprDag& dag = p.dag;
   std::vector<std::string> inputs = p.inputNames();
   // Uses of each node among the nodes reachable from the pairs.
@@ -50,32 +50,68 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
       stack.push_back(a);
     }
   }
+  // A merger unit's leaves have one name wherever they are printed,
+  // `partK.FIELD` (part K's chosen value) and `partK.FIELD?` (whether its
+  // chosen pair sets it); a node over a product's leaves belongs to that
+  // product (a leaf is one product's), and is defined under it, beside its
+  // merge lines, where those names mean that product's parts.
+  std::unordered_map<NodeId, std::string> named;
+  std::vector<int> owner(dag.size(), -1);
+  for (size_t q = 0; q < p.products.size(); ++q)
+    for (const Merge& m : p.products[q].merges) {
+      const std::string& fn = p.fields()[m.field].name;
+      for (size_t k = 0; k < m.value.size(); ++k) {
+        if (m.value[k] == kNoNode) continue;
+        named[m.value[k]] = fmt::format("part{}.{}", k + 1, fn);
+        owner[static_cast<size_t>(m.value[k])] = static_cast<int>(q);
+        if (!dag.isConst(m.set[k])) {
+          named[m.set[k]] = fmt::format("part{}.{}?", k + 1, fn);
+          owner[static_cast<size_t>(m.set[k])] = static_cast<int>(q);
+        }
+      }
+    }
   // Name a shared node once it would print as more than a few symbols; ids
   // increase topologically, so definitions come out before their uses.
-  std::unordered_map<NodeId, std::string> named;
   std::vector<int> size(dag.size(), 1);
+  std::vector<char> define(dag.size(), 0);
+  for (size_t i = 0; i < dag.size(); ++i) {
+    if (!reach[i] || named.count(static_cast<NodeId>(i))) continue;
+    const Node& n = dag.node(static_cast<NodeId>(i));
+    int s = 1;
+    for (NodeId a : n.args) {
+      s += define[static_cast<size_t>(a)] ? 1 : size[static_cast<size_t>(a)];
+      owner[i] = std::max(owner[i], owner[static_cast<size_t>(a)]);
+    }
+    size[i] = s;
+    define[i] = uses[i] >= 2 && s >= 4;
+  }
+  // The definitions of the nodes that belong to product q (-1: the top's).
+  auto definitions = [&](int q, const std::string& indent) {
+    std::string d;
+    for (size_t i = 0; i < dag.size(); ++i) {
+      if (!define[i] || owner[i] != q) continue;
+      std::string def = dag.print(static_cast<NodeId>(i), inputs, &named);
+      std::string name = fmt::format("t{}", i);
+      d += fmt::format("{}{} = {}\n", indent, name, def);
+      named.emplace(static_cast<NodeId>(i), name);
+    }
+    return d;
+  };
   std::string out;
   out += fmt::format("; program '{}': {} inputs, {} fields, {} pairs\n", p.module->name, p.inputs().size(),
                      p.fields().size(), p.pairs.size());
-  for (size_t i = 0; i < dag.size(); ++i) {
-    if (!reach[i]) continue;
-    const Node& n = dag.node(static_cast<NodeId>(i));
-    int s = 1;
-    for (NodeId a : n.args) s += named.count(a) ? 1 : size[static_cast<size_t>(a)];
-    size[i] = s;
-    if (uses[i] >= 2 && s >= 4) {
-      std::string def = dag.print(static_cast<NodeId>(i), inputs, &named);
-      std::string name = fmt::format("t{}", i);
-      out += fmt::format("{} = {}\n", name, def);
-      named.emplace(static_cast<NodeId>(i), name);
-    }
-  }
+  out += definitions(-1, "");
   auto pairLine = [&](size_t k, const std::string& indent) {
     const Pair& pr = p.pairs[k];
     out += fmt::format("{}[{}] {} ->", indent, k, dag.print(pr.cond, inputs, &named));
-    for (size_t f = 0; f < pr.action.size(); ++f)
+    bool any = false;
+    for (size_t f = 0; f < pr.action.size(); ++f) {
+      if (pr.action[f] == kNoNode && !opts.allFields) continue;
       out += fmt::format(" {}={}", p.fields()[f].name,
                          pr.action[f] == kNoNode ? "_" : dag.print(pr.action[f], inputs, &named));
+      any = true;
+    }
+    if (!any) out += " (no field)";
     out += fmt::format("  ; {} at {}\n", pr.origin.goal, sm.format(pr.origin.formLoc));
   };
   if (!p.factored()) {
@@ -100,18 +136,11 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
         out += fmt::format("{}  part {}:\n", indent, k + 1);
         self(self, pd.parts[k], indent + "    ");
       }
-      // A merger unit: its leaves named after the part and field they choose.
-      for (const Merge& m : pd.merges) {
-        const std::string& fn = p.fields()[m.field].name;
-        std::unordered_map<NodeId, std::string> leaves = named;
-        for (size_t k = 0; k < m.value.size(); ++k) {
-          if (m.value[k] == kNoNode) continue;
-          leaves[m.value[k]] = fmt::format("part{}.{}", k + 1, fn);
-          if (!dag.isConst(m.set[k])) leaves[m.set[k]] = fmt::format("part{}.{}?", k + 1, fn);
-        }
-        out += fmt::format("{}  merge {} = {}  ; the defmerge folded over the parts that set it\n", indent, fn,
-                           dag.print(m.out, inputs, &leaves));
-      }
+      // Its merger units, over its leaves (named above), after what they share.
+      out += definitions(static_cast<int>(it.index), indent + "  ");
+      for (const Merge& m : pd.merges)
+        out += fmt::format("{}  merge {} = {}  ; the defmerge folded over the parts that set it\n", indent,
+                           p.fields()[m.field].name, dag.print(m.out, inputs, &named));
     }
   };
   block(block, p.top, "");

@@ -33,12 +33,14 @@ struct Pair {
   Origin origin;
 };
 
-// A goal that reduced to the empty program (no rule matched, or every
-// combination was unmergeable): `gapps check` reports these.
+// A goal that reduced to the empty program (no rule matched, its rules gave
+// no pair, or an `and` every combination of which was unmergeable): `gapps
+// check` reports these.
 struct EmptyGoal {
   std::string goal;
   Loc loc;
   bool noRule;  // true: no rule matched; false: its rules gave no pair
+  std::string why = {};  // an `and`: the fields on which no combination merged, "" for the others
 };
 
 // The program as a tree (LANGUAGE.md, "Independent conjunctions"): a sequence
@@ -113,8 +115,13 @@ struct Program {
 // symbols are printed once as `tK = ...` before the pairs, so the text stays
 // linear in the size of the DAG.
 // A factored program prints its tree: a product as a group `[*k] product of N
-// parts (F flat pairs)` with each part's items indented below it.
-std::string printProgram(const Program& p, const SourceManager& sm);
+// parts (F flat pairs)` with each part's items indented below it, then its
+// merger units (`merge FIELD = ...` over `partK.FIELD` leaves).
+// A pair shows the fields it sets; with allFields, every field (`_` for ⊥).
+struct PrintOptions {
+  bool allFields = false;
+};
+std::string printProgram(const Program& p, const SourceManager& sm, const PrintOptions& opts = {});
 
 // The number of pairs of the flat program of a block, item or product: sums
 // and products, saturating at UINT64_MAX (a 30-way product of 4 is 2^60).

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "reduce/reducer.h"
+#include "support/suggest.h"
 
 namespace gapps::reduction {
 
@@ -78,6 +79,7 @@ Res Reducer::evalGoal(const Goal* goal, Env env) {
     Env e = env;
     if (!matchHead(r.heads[0], g, base, e)) continue;
     matched = true;
+    ruleUsed_[ri] = 1;
     Res p = applyRule(r, g, base, e, env);
     checkSize(out.size + p.size(), goal);
     out.add(std::move(p));
@@ -86,13 +88,80 @@ Res Reducer::evalGoal(const Goal* goal, Env env) {
     groundOnChain_.erase(rg);
   else
     onChain_.erase(key);
-  if (!matched)
-    diags_.report({Severity::Warning, g->loc, fmt::format("no rule matches the goal '{}'", shortText(rg)),
-                   chainNotes(), "a goal that no rule matches"});
+  if (!matched) {
+    const NearRule& near = nearRule(rg);
+    std::vector<std::pair<Loc, std::string>> notes = chainNotes();
+    if (near.loc.valid()) notes.push_back({near.loc, near.note});
+    diags_.report({Severity::Warning, g->loc, fmt::format("no rule matches the goal '{}'{}", shortText(rg), near.hint),
+                   std::move(notes), "a goal that no rule matches"});
+  }
   Res res = out.done();
   if (res.size() == 0) prog_->emptyGoals.push_back({goalText(rg), g->loc, !matched});
   if (rg->ground) return memoize(g, rg, std::move(res), env);
   return res;
+}
+
+namespace {
+
+// The name a goal's pattern goes by: its head symbol, or the pattern itself
+// when that is a symbol; "" for anything else.
+const std::string* patternName(const Term* p) {
+  if (p->kind == TermKind::Sym) return p->name;
+  if (p->kind == TermKind::List && !p->kids.empty() && p->kids[0]->kind == TermKind::Sym) return p->kids[0]->name;
+  return nullptr;
+}
+
+}  // namespace
+
+// Made only for a warning, once per kind and name of goal: a generated
+// program can miss one goal at many places. O(rules x name length^2).
+const Reducer::NearRule& Reducer::nearRule(const Term* rg) {
+  const bool maint = rg->kids[0]->name == maintName_;
+  const std::string* name = patternName(rg->kids[1]);
+  const std::string key = (maint ? "maint " : "ach ") + (name ? *name : toString(rg->kids[1], 120));
+  auto [it, fresh] = nearRules_.try_emplace(key);
+  NearRule& out = it->second;
+  if (!fresh) return out;
+  // A rule of the same name that does not match: say why.
+  for (const GoalRule& r : mod_.rules) {
+    const GoalHead& h = r.heads[0];
+    const std::string* hn = patternName(h.pattern);
+    if (!name || !hn || *hn != *name) continue;
+    const size_t args = rg->kids[2]->size();
+    std::string why;
+    if (h.maint != maint)
+      why = fmt::format("it is a rule for a '{}' goal", h.maint ? "maint" : "ach");
+    else if (h.params.size() != args)
+      why = fmt::format("it takes {} Rex argument{} and the goal gives {}", h.params.size(),
+                        h.params.size() == 1 ? "" : "s", args);
+    else
+      why = fmt::format("its pattern does not unify with '{}'", shortText(rg->kids[1]));
+    out.hint = fmt::format("; the rule for '{}' has its name, but {}", r.headText, why);
+    out.loc = r.loc;
+    out.note = fmt::format("the rule for '{}' is here", r.headText);
+    return out;
+  }
+  if (!name) return out;
+  // Else the rules whose names are near the goal's (edit distance).
+  std::vector<std::string> names;
+  for (const GoalRule& r : mod_.rules)
+    if (const std::string* hn = patternName(r.heads[0].pattern)) names.push_back(*hn);
+  std::vector<std::string> near = nearestNames(*name, names);
+  if (near.empty()) return out;
+  std::vector<std::string> heads;
+  for (const GoalRule& r : mod_.rules) {
+    const std::string* hn = patternName(r.heads[0].pattern);
+    if (!hn || std::find(near.begin(), near.end(), *hn) == near.end()) continue;
+    if (std::find(heads.begin(), heads.end(), r.headText) != heads.end()) continue;
+    if (heads.empty()) {
+      out.loc = r.loc;
+      out.note = fmt::format("the rule for '{}' is here", r.headText);
+    }
+    heads.push_back(r.headText);
+    if (heads.size() == 3) break;
+  }
+  out.hint = fmt::format("; did you mean {}?", quotedList(heads));
+  return out;
 }
 
 // Nothing outside can bind a variable made inside a ground goal's reduction,

@@ -20,6 +20,8 @@ RexLowering::RexLowering(const Module& mod, ExprDag& dag, TermArena& terms, Diag
     : mod_(mod), dag_(dag), terms_(terms), diags_(diags) {
   for (const InputDecl& in : mod_.inputs) inputNodes_.push_back(dag_.addInput(in.type.valueType()));
   for (const RexOpInfo& r : rexOps()) ops_.emplace(terms_.intern(r.name), &r);
+  for (const auto& [name, defs] : mod_.rexdefs) functions_.insert(name);
+  names_.functions = &functions_;
   trueName_ = terms_.intern("true");
   falseName_ = terms_.intern("false");
 }
@@ -119,8 +121,12 @@ NodeId RexLowering::lowerUncached(const Term* t) {
       int i = mod_.inputIndex(n);
       if (i >= 0) return inputNodes_[static_cast<size_t>(i)];
       if (auto b = bound_.find(t->name); b != bound_.end()) return b->second;
-      diags_.error(t->loc, fmt::format("'{}' is not a Rex value here: not an input, constant or bound parameter", n),
-                   chainNotes());
+      // A name a call passed into a defrex body: the front end's lookup and
+      // wording (ir/names.h), here after expansion.
+      RexNameLookup l = lookupRexName(mod_, n, names_);
+      if (l.kind == RexNameKind::Constant) return lower(mod_.consts.at(n).value);
+      // (Inputs and literals are lowered above, and no parameter is in scope after expansion.)
+      diags_.error(t->loc, l.ok() ? fmt::format("'{}' is not a Rex value here", n) : l.error, chainNotes());
       return kNoNode;
     }
     case TermKind::List: break;
@@ -239,7 +245,7 @@ NodeId RexLowering::call(const Term* t) {
   const std::string& name = t->head();
   auto it = mod_.rexdefs.find(name);
   if (it == mod_.rexdefs.end()) {
-    diags_.error(t->loc, fmt::format("unknown function '{}'", name), chainNotes());
+    diags_.error(t->loc, unknownFunctionMessage(name, names_), chainNotes());
     return kNoNode;
   }
   if (static_cast<int>(calls_.size()) >= kMaxRexDepth) {
@@ -268,6 +274,7 @@ NodeId RexLowering::call(const Term* t) {
                      chainNotes());
       return kNoNode;
     }
+    used_.insert(&d);
     calls_.push_back({t, &d});
     NodeId n = lower(body);
     calls_.pop_back();

@@ -7,12 +7,15 @@
 // per term, by pointer and then by value, so a subexpression is lowered once.
 #pragma once
 
+#include <set>
 #include <unordered_map>
 
 #include <absl/container/flat_hash_map.h>
+#include <absl/container/flat_hash_set.h>
 
 #include "ir/expr.h"
 #include "ir/module.h"
+#include "ir/names.h"
 #include "ir/ops.h"
 
 namespace gapps {
@@ -29,6 +32,10 @@ public:
   // that are not terms (Op::Chosen leaves and the fold's accumulator). Its
   // name cannot be written in a source (it has a space). O(1).
   const Term* symbolFor(NodeId n);
+  // Some call lowered so far was expanded by the head d (for the warning of
+  // a head no call reaches: wherever Rex is lowered, goals, merges or any
+  // other form, it counts). O(1).
+  bool used(const RexDef& d) const { return used_.count(&d) > 0; }
 
 private:
   NodeId lowerUncached(const Term* t);
@@ -53,9 +60,13 @@ private:
     const RexDef* def;
   };
   std::vector<Call> calls_;
+  absl::flat_hash_set<const RexDef*> used_;
   std::vector<std::pair<Loc, std::string>> chainNotes(size_t last = SIZE_MAX) const;
   // The built-in operators (ir/ops.h), by their interned names (the head symbol's address).
   absl::flat_hash_map<const std::string*, const RexOpInfo*> ops_;
+  // The defrex names, for the lookup of a name that is not a value (ir/names.h).
+  std::set<std::string> functions_;
+  RexNameScope names_;
   const std::string* trueName_ = nullptr;
   const std::string* falseName_ = nullptr;
   int nesting_ = 0;  // lower() calls in progress

@@ -6,6 +6,8 @@
 // conjuncts (product.cpp, evalChain) takes them one conjunct at a time.
 // combine is in this file with the cross products, so that it is inlined
 // into their loops.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdint>
 #include <optional>
@@ -16,6 +18,16 @@
 #include "reduce/reducer.h"
 
 namespace gapps::reduction {
+
+namespace {
+
+// At most n bytes of a value's text, for a message.
+std::string cut(std::string s, size_t n) {
+  if (s.size() > n) s = s.substr(0, n - 3) + "...";
+  return s;
+}
+
+}  // namespace
 
 Res Reducer::evalAnd(const Goal* g, Env env) {
   const Goal* A = g->kids[0];
@@ -46,7 +58,8 @@ bool Reducer::conjRules(const Goal* g, Env env, Res* res) {
   // The goal a conjunctive rule is applied to, as a term (for the memo of
   // origins, the chain of goals and messages): made once, when a rule matches.
   const Term* goal = nullptr;
-  for (const GoalRule& r : mod_.conjRules) {
+  for (size_t ri = 0; ri < mod_.conjRules.size(); ++ri) {
+    const GoalRule& r = mod_.conjRules[ri];
     for (int order = 0; order < 2; ++order) {
       const Term* x = order == 0 ? A->term : B->term;
       const Term* y = order == 0 ? B->term : A->term;
@@ -54,6 +67,7 @@ bool Reducer::conjRules(const Goal* g, Env env, Res* res) {
       Env e = env;
       if (!matchHead(r.heads[0], x, base, e) || !matchHead(r.heads[1], y, base, e)) continue;
       any = true;
+      conjUsed_[ri] = 1;
       if (!goal) goal = mk({andSym_, A->term, B->term}, g->loc);
       Res p = applyRule(r, goal, base, e, env);
       checkSize(out.size + p.size(), g);
@@ -84,6 +98,7 @@ Res Reducer::crossFlat(Res sa, Res sb, const OriginRec* orig, Env env, const Goa
   const PairSpan xb = expandedView(sb);
   Pairs out;
   out.reserve(std::min<size_t>(xa.n * xb.n, 4096));
+  RefusalMark mark(*this);
   for (const RawPair& p : xa)
     for (const RawPair& q : xb) {
       RawPair r;
@@ -92,6 +107,7 @@ Res Reducer::crossFlat(Res sa, Res sb, const OriginRec* orig, Env env, const Goa
       checkSize(out.size() + 1, g);
       out.push_back(r);
     }
+  if (out.empty()) reportEmptied(g, xa.n * xb.n);
   return Res{std::move(out), nullptr};
 }
 
@@ -107,6 +123,8 @@ Res Reducer::crossPerEnv(Res a, const Goal* B, const OriginRec* orig, const Goal
   Env e0 = nullptr;
   absl::flat_hash_map<Env, Pairs> byEnv;  // the environments after the first
   std::vector<Env> later;                 // their order of first use, kept only for evals
+  RefusalMark mark(*this);
+  size_t tried = 0;
   for (const RawPair& p : pa) {
     PairSpan pb;  // valid until the next emplace (a flat map moves its values)
     if (!b0) {
@@ -124,6 +142,7 @@ Res Reducer::crossPerEnv(Res a, const Goal* B, const OriginRec* orig, const Goal
       }
       pb = {it->second.data(), it->second.size()};
     }
+    tried += pb.n;
     for (const RawPair& q : pb) {
       RawPair r;
       if (!combine(p, q, orig, r)) continue;
@@ -131,6 +150,7 @@ Res Reducer::crossPerEnv(Res a, const Goal* B, const OriginRec* orig, const Goal
       out.push_back(std::move(r));
     }
   }
+  if (out.empty()) reportEmptied(g, tried);
   if (evals) {
     // B's programs in the order they were made (the caller lowers their values
     // in this order: deterministic ids in the DAG).
@@ -223,7 +243,10 @@ bool Reducer::combine(const RawPair& p, const RawPair& q, const OriginRec* orig,
     bool likeQ = (p.set & ~q.set) == 0;
     for (uint64_t m = q.set & p.set; m; m &= m - 1) {
       const size_t i = static_cast<size_t>(__builtin_ctzll(m));
-      if (!mergeField(i, p.act[i], q.act[i], orig, r, buf[i])) return false;
+      if (!mergeField(i, p.act[i], q.act[i], orig, r, buf[i])) {
+        noteRefused(i, p, q);
+        return false;
+      }
       likeP = likeP && buf[i] == p.act[i];
       likeQ = likeQ && buf[i] == q.act[i];
     }
@@ -239,7 +262,10 @@ bool Reducer::combine(const RawPair& p, const RawPair& q, const OriginRec* orig,
       act[i] = a ? a : b;
       continue;
     }
-    if (!mergeField(i, a, b, orig, r, act[i])) return false;
+    if (!mergeField(i, a, b, orig, r, act[i])) {
+      noteRefused(i, p, q);
+      return false;
+    }
   }
   return true;
 }
@@ -289,6 +315,48 @@ bool Reducer::mergeField(size_t i, const Term* a, const Term* b, const OriginRec
     out = mf.body ? mergeBody(mf, a, b) : a;
   }
   return true;
+}
+
+void Reducer::noteRefused(size_t field, const RawPair& p, const RawPair& q) {
+  for (size_t k = refusedFrom_; k < refused_.size(); ++k)
+    if (refused_[k].field == field) return;
+  if (refused_.size() - refusedFrom_ >= kRefusalsKept) return;
+  refused_.push_back({field, p.act[field], q.act[field], p.env, q.env, p.origin, q.origin});
+}
+
+void Reducer::reportEmptied(const Goal* g, size_t tried) {
+  if (tried == 0 || refused_.size() == refusedFrom_) return;
+  std::string fields, why;
+  std::vector<std::pair<Loc, std::string>> notes;
+  for (size_t k = refusedFrom_; k < refused_.size(); ++k) {
+    const Refusal& x = refused_[k];
+    const FieldDecl& fd = mod_.fields[x.field];
+    const std::string a = cut(toString(terms_.resolve(x.a, x.ea), 41), 40);
+    const std::string b = cut(toString(terms_.resolve(x.b, x.eb), 41), 40);
+    const bool last = k + 1 == refused_.size();
+    fields += fmt::format("{}'{}' ({} and {})", k == refusedFrom_ ? "" : last ? " and " : ", ", fd.name, a, b);
+    notes.push_back({x.pa->formLoc, fmt::format("'{}' is {} here", fd.name, a)});
+    notes.push_back({x.pb->formLoc, fmt::format("and {} here", b)});
+    const MergeDef& mg = mod_.mergeability[x.field];
+    const MergeDef& mf = mod_.merge[x.field];
+    const std::string combined =
+        mf.body ? "its defmerge then combines them" : "the left one is kept, or a defmerge says how to combine them";
+    if (mg.body)
+      notes.push_back({mg.loc, fmt::format("the defmergeability of '{}' is false for {} and {}: one that holds for "
+                                           "them makes them mergeable ({})",
+                                           fd.name, a, b, combined)});
+    else
+      notes.push_back({mf.body ? mf.loc : fd.loc,
+                       fmt::format("'{}' has no defmergeability, so two of its values merge only where they are "
+                                   "equal; (defmergeability {} (a b) true) makes any two mergeable ({})",
+                                   fd.name, fd.name, combined)});
+  }
+  const bool one = refused_.size() - refusedFrom_ == 1;
+  why = fmt::format("every combination of its goals is unmergeable on the field{} {}", one ? "" : "s", fields);
+  for (auto& n : chainNotes()) notes.push_back(std::move(n));
+  diags_.report({Severity::Warning, g->loc, fmt::format("this 'and' reduces to nothing: {}", why), std::move(notes),
+                 "an 'and' that reduces to nothing"});
+  prog_->emptyGoals.push_back({shortText(g), g->loc, false, why});
 }
 
 Reducer::MergeSeen* Reducer::mergeSeen(size_t i, const Term* a, const Term* b, Env env) {

@@ -63,7 +63,12 @@ Reducer::Reducer(std::shared_ptr<const Module> mod, TermArena& terms, DiagEngine
   for (size_t i = 0; i < kGoalFormCount; ++i) formNames_[i] = terms_.intern(goalFormName(static_cast<GoalForm>(i)));
   maintName_ = formNames_[static_cast<size_t>(GoalForm::Maint)];
   terms_.enableGrowthChecks();  // from here on terms are built by substitution: term.h
-  for (const FieldDecl& f : mod_.fields) fieldTypes_.push_back(f.type.valueType());
+  for (const FieldDecl& f : mod_.fields) {
+    fieldTypes_.push_back(f.type.valueType());
+    fieldNames_.push_back(f.name);
+  }
+  ruleUsed_.assign(mod_.rules.size(), 0);
+  conjUsed_.assign(mod_.conjRules.size(), 0);
 }
 
 std::unique_ptr<Program> Reducer::run() {
@@ -73,8 +78,55 @@ std::unique_ptr<Program> Reducer::run() {
     const Goal* top = goals_.instantiate(mod_.topGoal, terms_.freshVars(mod_.topVars), nullptr, terms_);
     finish(eval(top, nullptr).toSeq());
   } catch (const LimitError&) {
+    return std::move(prog_);
+  }
+  if (!diags_.hasErrors()) {
+    reportNoPairs();
+    reportUnused();
   }
   return std::move(prog_);
+}
+
+void Reducer::reportNoPairs() {
+  if (!prog_->pairs.empty()) return;
+  diags_.warning(mod_.topLoc, "the program reduces to no pairs: 'error' is always 1 and every field keeps its default");
+}
+
+void Reducer::reportUnused() {
+  struct Unused {
+    Loc loc;
+    std::string message, note;
+  };
+  std::vector<Unused> found;
+  for (size_t k = 0; k < mod_.rules.size(); ++k)
+    if (!ruleUsed_[k] && !mod_.rules[k].unusedOk)
+      found.push_back({mod_.rules[k].loc, fmt::format("the rule for '{}' is never used: no goal of the program matches it",
+                                                      mod_.rules[k].headText),
+                       "(defgoalr HEAD GOAL :unused) keeps a rule without this warning"});
+  for (size_t k = 0; k < mod_.conjRules.size(); ++k)
+    if (!conjUsed_[k] && !mod_.conjRules[k].unusedOk)
+      found.push_back({mod_.conjRules[k].loc,
+                       fmt::format("the rule for '{}' is never used: no 'and' of the program matches it",
+                                   mod_.conjRules[k].headText),
+                       "(defgoalr HEAD GOAL :unused) keeps a rule without this warning"});
+  for (const auto& [name, defs] : mod_.rexdefs)
+    for (const RexDef& d : defs)
+      if (!lower_.used(d) && !d.unusedOk)
+        found.push_back(
+            {d.loc,
+             defs.size() == 1
+                 ? fmt::format("the function '{}' is never used: no call of the program reaches it", name)
+                 : fmt::format("the definition '{}' of '{}' is never used: no call of the program matches it first",
+                               d.headText, name),
+             "(defrex (NAME ARG...) BODY :unused) keeps a definition without this warning"});
+  for (const auto& [name, c] : mod_.consts)
+    if (!c.read && !c.unusedOk)
+      found.push_back({c.loc, fmt::format("the constant '{}' is never read", name),
+                       "(defconst NAME VALUE :unused) keeps a constant without this warning"});
+  std::stable_sort(found.begin(), found.end(), [](const Unused& a, const Unused& b) { return a.loc < b.loc; });
+  for (Unused& u : found)
+    diags_.report({Severity::Warning, u.loc, std::move(u.message), {{Loc{}, std::move(u.note)}},
+                   "a rule, function or constant never used"});
 }
 
 // ---- context of messages ----------------------------------------------------
@@ -139,7 +191,7 @@ std::string cut(std::string s) {
 }  // namespace
 
 std::string Reducer::shortText(const Term* g) const { return cut(goalText(g, 121)); }
-std::string Reducer::shortText(const Goal* g) const { return cut(gapps::goalText(g, 121)); }
+std::string Reducer::shortText(const Goal* g) const { return cut(gapps::goalText(g, 121, &fieldNames_)); }
 
 // ---- the goal forms ---------------------------------------------------------
 

@@ -22,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 #include <utility>
 #include <vector>
@@ -81,6 +82,11 @@ private:
   }
   [[noreturn]] void growthError(Loc at, const char* what, const Term* goal);
   [[noreturn]] void nestedTooDeep(const Goal* g);
+  // After a reduction without errors: a warning for each rule no goal used,
+  // defrex head no call reached and constant never read (unless written
+  // `:unused`), in source order, and for a program of no pairs.
+  void reportUnused();
+  void reportNoPairs();
   // A goal term (ach/maint, or a conjunctive rule's (and A B)) as the user wrote
   // it: (ach P) for an ach with no Rex arguments; any other term as it prints.
   // goalText(const Goal*) in goal.h is the same for goal trees.
@@ -122,6 +128,14 @@ private:
   // (and A B) for a conjunctive rule.
   Res applyRule(const GoalRule& r, const Term* goal, int base, Env e, Env callerEnv);
   Res evalGoal(const Goal* g, Env env);
+  // For the warning of a goal (ach/maint PAT [ARGS]) no rule matches: the
+  // rule of its name and why it does not match, or the rules of near names.
+  struct NearRule {
+    std::string hint;  // appended to the message; "" if there is none
+    Loc loc;           // of the rule the note names
+    std::string note;
+  };
+  const NearRule& nearRule(const Term* rg);
   Res memoize(const Term* g, const Term* rg, Res res, Env env);
   Res memoHit(const Res& m, Env env);
   // The action array with every term resolved under env: act itself when no
@@ -161,8 +175,40 @@ private:
     return f > na + nb;
   }
 
-  // One pair of a cross product; false if it is unmergeable at compile time.
+  // One pair of a cross product; false if it is unmergeable at compile time
+  // (noted in refused_).
   inline bool combine(const RawPair& p, const RawPair& q, const OriginRec* orig, RawPair& r);
+  // The combinations the cross product in progress refused, a field on which
+  // the two values never merge, for the warning of an `and` that refuses them
+  // all (reportEmptied): one per field, at most kRefusalsKept fields. A cross
+  // product's own are those from refusedFrom_ on (a RefusalMark opens it;
+  // nested products below it keep theirs apart). O(1) a refusal, off the path
+  // of a combination that merges.
+  struct Refusal {
+    size_t field;
+    const Term* a;
+    const Term* b;
+    Env ea, eb;
+    const OriginRec* pa;
+    const OriginRec* pb;
+  };
+  static constexpr size_t kRefusalsKept = 4;
+  void noteRefused(size_t field, const RawPair& p, const RawPair& q);
+  struct RefusalMark {
+    explicit RefusalMark(Reducer& r) : r_(r), saved_(r.refusedFrom_) { r.refusedFrom_ = r.refused_.size(); }
+    ~RefusalMark() {
+      r_.refused_.resize(r_.refusedFrom_);
+      r_.refusedFrom_ = saved_;
+    }
+    RefusalMark(const RefusalMark&) = delete;
+    RefusalMark& operator=(const RefusalMark&) = delete;
+    Reducer& r_;
+    size_t saved_;
+  };
+  // The `and` g made no pair of its sides' `tried` combinations: the warning
+  // at g naming the refused fields, their values and the defmergeability that
+  // would merge them, and g among the empty goals.
+  void reportEmptied(const Goal* g, size_t tried);
   // Field i set on both sides (a, b): its mergeability test joins r.cond and its
   // merged value goes to out; false if unmergeable at compile time.
   bool mergeField(size_t i, const Term* a, const Term* b, const OriginRec* orig, RawPair& r, const Term*& out);
@@ -328,11 +374,16 @@ private:
   int evalNesting_ = 0;
   absl::flat_hash_map<const Term*, std::pair<std::string, std::string>> originText_;  // goal -> (text, head)
   absl::flat_hash_set<std::pair<const Term*, size_t>> fitWarned_;  // (value, field) warned of in lowerAction
-  std::vector<ValueType> fieldTypes_;  // each field's range, made once (lowerAction asks per pair and field)
+  std::unordered_map<std::string, NearRule> nearRules_;  // nearRule's, by kind and name of goal
+  std::vector<ValueType> fieldTypes_;
+  std::vector<std::string> fieldNames_;  // for goals in messages: (do left-wheel 0), not (do 0 0)  // each field's range, made once (lowerAction asks per pair and field)
   std::vector<NodeId> opsStack_;  // collectAnd's operands, a stack of nested lowerings
   std::deque<ProductRec> products_;  // stable addresses; holds shared sequences, so not an ArrayArena
   Block* block_ = nullptr;  // the block finish() is filling
   std::vector<MergeSeen> mergeSeen_ = std::vector<MergeSeen>(kMergeSeen);
+  std::vector<char> ruleUsed_, conjUsed_;  // per rule of mod_.rules, mod_.conjRules: some goal used it
+  std::vector<Refusal> refused_;
+  size_t refusedFrom_ = 0;
 };
 
 }  // namespace gapps::reduction

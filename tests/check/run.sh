@@ -51,9 +51,10 @@ expect 1 \
   "$T/dead.gapps:27:23: warning: pair [1] can never be chosen: wherever its condition holds, that of earlier pair [0] holds too" \
   "$T/dead.gapps:28:63: warning: pair [2] can never be chosen: its condition is unsatisfiable" \
   "$T/dead.gapps:32:7: warning: pair [4] can never be chosen: wherever its condition holds, that of one of the earlier pairs [0], [3] holds too" \
+  "$T/dead.gapps:23:3: warning: the goal '(and (do valve 1) (do valve 2))' reduced to nothing: every combination of its goals is unmergeable on the field 'valve' (1 and 2)" \
   "$T/dead.gapps:30:7: warning: the goal '(ach (lights-off))' reduced to nothing: no rule matches it" \
   "$T/dead.gapps:31:7: warning: the goal '(ach conflicted)' reduced to nothing: its rules gave no pair" \
-  "complete: 3 dead pairs, 2 empty goals, 0 unknown" \
+  "complete: 3 dead pairs, 3 empty goals, 0 unknown" \
   -- "$GAPPS" check --strict $T/dead.gapps
 expect 0 "3 dead pairs" -- "$GAPPS" check $T/dead.gapps
 

@@ -108,7 +108,7 @@ done
 # ---- brackets and strings ---------------------------------------------------
 w unclosed.gapps "$D
 (top-goal (do a 1)"
-bad "unclosed list" unclosed.gapps:3:1 "unterminated list: '(' is never closed" unclosed.gapps
+bad "unclosed list" unclosed.gapps:3:1 "unterminated list: the '(' of 'top-goal' opened here is never closed" unclosed.gapps
 w extra_close.gapps "$D
 (top-goal (do a 1)))"
 bad "extra close" extra_close.gapps:3:20 "unexpected ')' with no open list" extra_close.gapps

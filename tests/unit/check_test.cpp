@@ -247,13 +247,18 @@ TEST(Check, DeadPairsAndEmptyGoalsAreFoundWithTheirOrigins) {
   // Witnesses of live pairs choose them in the evaluator.
   Evaluator ev(p);
   for (size_t k : {0, 3}) EXPECT_EQ(ev.run(r.pairs[k].witness).pair, static_cast<int>(k));
-  ASSERT_EQ(r.emptyGoals.size(), 2u);
-  EXPECT_EQ(r.emptyGoals[0].goal, "(ach (lights-off))");
-  EXPECT_TRUE(r.emptyGoals[0].noRule);
-  EXPECT_EQ(r.emptyGoals[0].loc.line, 30);
-  EXPECT_EQ(r.emptyGoals[1].goal, "(ach conflicted)");
-  EXPECT_FALSE(r.emptyGoals[1].noRule);
-  EXPECT_EQ(r.emptyGoals[1].loc.line, 31);
+  // In source order: the `and` of the rule for conflicted, which no
+  // combination survives, then the two goals.
+  ASSERT_EQ(r.emptyGoals.size(), 3u);
+  EXPECT_EQ(r.emptyGoals[0].goal, "(and (do valve 1) (do valve 2))");
+  EXPECT_FALSE(r.emptyGoals[0].noRule);
+  EXPECT_EQ(r.emptyGoals[0].loc.line, 23);
+  EXPECT_EQ(r.emptyGoals[1].goal, "(ach (lights-off))");
+  EXPECT_TRUE(r.emptyGoals[1].noRule);
+  EXPECT_EQ(r.emptyGoals[1].loc.line, 30);
+  EXPECT_EQ(r.emptyGoals[2].goal, "(ach conflicted)");
+  EXPECT_FALSE(r.emptyGoals[2].noRule);
+  EXPECT_EQ(r.emptyGoals[2].loc.line, 31);
   std::string text = formatCheck(p, c->sources, r);
   EXPECT_NE(text.find("dead.gapps:27:23: warning: pair [1] can never be chosen"), std::string::npos) << text;
   EXPECT_NE(text.find("dead.gapps:28:63: warning: pair [2] can never be chosen: its condition is unsatisfiable"),
@@ -262,6 +267,11 @@ TEST(Check, DeadPairsAndEmptyGoalsAreFoundWithTheirOrigins) {
   EXPECT_NE(text.find("dead.gapps:30:7: warning: the goal '(ach (lights-off))' reduced to nothing: no rule"),
             std::string::npos)
       << text;
+  EXPECT_NE(text.find("dead.gapps:23:3: warning: the goal '(and (do valve 1) (do valve 2))' reduced to nothing: "
+                      "every combination of its goals is unmergeable on the field 'valve' (1 and 2)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("3 empty goals"), std::string::npos) << text;
 }
 
 TEST(Check, FullCoverageIsClean) {

@@ -42,11 +42,16 @@ TEST(And, MergeabilityDecidedAtCompileTime) {
 }
 
 TEST(And, UnmergeableEverywhereIsEmptyGoal) {
+  // The emptied `and` is an empty goal of its own, saying why, and so is the
+  // goal whose rule it is the body of.
   auto c = compile(prog("(defgoalr (ach g) (and (do a 1) (do a 2))) (top-goal (or (ach g) (do b 1)))"));
   ASSERT_TRUE(c->ok()) << c->diags.render();
-  ASSERT_EQ(c->program->emptyGoals.size(), 1u);
-  EXPECT_EQ(c->program->emptyGoals[0].goal, "(ach g)");
-  EXPECT_FALSE(c->program->emptyGoals[0].noRule);
+  ASSERT_EQ(c->program->emptyGoals.size(), 2u);
+  EXPECT_EQ(c->program->emptyGoals[0].goal, "(and (do a 1) (do a 2))");
+  EXPECT_EQ(c->program->emptyGoals[0].why, "every combination of its goals is unmergeable on the field 'a' (1 and 2)");
+  EXPECT_EQ(c->program->emptyGoals[1].goal, "(ach g)");
+  EXPECT_FALSE(c->program->emptyGoals[1].noRule);
+  EXPECT_EQ(c->program->emptyGoals[1].why, "");
 }
 
 TEST(And, UserMergeFunctions) {
