@@ -130,7 +130,7 @@ const Reducer::NearRule& Reducer::nearRule(const Term* rg) {
     const size_t args = rg->kids[2]->size();
     std::string why;
     if (h.maint != maint)
-      why = fmt::format("it is a rule for a '{}' goal", h.maint ? "maint" : "ach");
+      why = h.maint ? "it is a rule for a 'maint' goal" : "it is a rule for an 'ach' goal";
     else if (h.params.size() != args)
       why = fmt::format("it takes {} Rex argument{} and the goal gives {}", h.params.size(),
                         h.params.size() == 1 ? "" : "s", args);

@@ -80,7 +80,9 @@ std::unique_ptr<Program> Reducer::run() {
   } catch (const LimitError&) {
     return std::move(prog_);
   }
-  if (!diags_.hasErrors()) {
+  // Only after a reduction that has its meaning: no error of its own (a
+  // warning made an error by --strict leaves the program whole).
+  if (diags_.errorCount() == diags_.promotedCount()) {
     reportNoPairs();
     reportUnused();
   }

@@ -30,7 +30,8 @@ std::string SourceManager::format(const Loc& loc) const {
 }
 
 bool DiagEngine::report(Diagnostic d) {
-  if (d.severity == Severity::Warning && werror_) d.severity = Severity::Error;
+  const bool promoted = d.severity == Severity::Warning && werror_;
+  if (promoted) d.severity = Severity::Error;
   auto key = std::make_tuple(d.loc.file, d.loc.offset, static_cast<int>(d.severity), d.message);
   if (!seen_.insert(key).second) return false;
   // A generated program can repeat one warning at one place thousands of times
@@ -52,6 +53,7 @@ bool DiagEngine::report(Diagnostic d) {
     auto at = places_.find(std::make_tuple(d.group, d.loc.file, d.loc.offset));
     if (at != places_.end() || g.shown >= kShownPerGroup) {
       ++(d.severity == Severity::Error ? errors_ : warnings_);
+      if (promoted) ++promoted_;
       if (at != places_.end() && at->second != kInSummary) {
         fold(folded_[at->second]);
       } else {
@@ -69,6 +71,7 @@ bool DiagEngine::report(Diagnostic d) {
   if (d.severity == Severity::Error) {
     if (errors_ >= kMaxErrors) return false;
     ++errors_;
+    if (promoted) ++promoted_;
   } else if (d.severity == Severity::Warning) {
     ++warnings_;
   }

@@ -84,6 +84,8 @@ public:
   // --strict: warnings count as errors.
   void setWarningsAsErrors(bool on) { werror_ = on; }
   int errorCount() const { return errors_; }
+  // The errors that are warnings made errors by --strict: the rest are errors of their own.
+  int promotedCount() const { return promoted_; }
   int warningCount() const { return warnings_; }
   bool hasErrors() const { return errors_ > 0; }
   const std::vector<Diagnostic>& all() const { return diags_; }
@@ -121,6 +123,7 @@ private:
   std::set<std::tuple<int, int, int, std::string>> seen_;
   int errors_ = 0;
   int warnings_ = 0;
+  int promoted_ = 0;
   bool werror_ = false;
 };
 
