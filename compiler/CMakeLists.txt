@@ -1,6 +1,6 @@
 # The compiler, one library per phase, in pipeline order (docs/architecture.md):
 #
-#   support   files, locations, diagnostics, exact integers, atomic writes
+#   support   files, locations, diagnostics and near-miss suggestions, exact integers, atomic writes
 #   ir        the data the phases hand on: compile-time terms, goals, the checked Module,
 #             the expression DAG, the reduced Program, the reference evaluator
 #   frontend  source text -> Module                     (support, ir)

@@ -18,7 +18,9 @@ void addCommonOptions(CLI::App* sub, CommonOptions& o) {
   sub->add_flag("--no-factor", o.noFactor,
                 "build every `and` as its cross product, the flat program, even where its sides are independent "
                 "(LANGUAGE.md, \"Independent conjunctions\")");
-  sub->add_flag("--strict", o.strict, "treat warnings (a goal no rule matches, a value that wraps) as errors");
+  sub->add_flag("--strict", o.strict,
+                "treat warnings (a goal no rule matches, a value that wraps, an `and` or a program that reduces to "
+                "nothing, a rule, defrex head or constant never used) as errors");
 }
 
 CompiledProgram compileOrReport(const CommonOptions& o, bool optimize, const CheckOptions& optimizeWith) {
