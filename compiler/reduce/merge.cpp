@@ -348,13 +348,15 @@ void Reducer::reportEmptied(const Goal* g, size_t tried) {
     else
       notes.push_back({mf.body ? mf.loc : fd.loc,
                        fmt::format("'{}' has no defmergeability, so two of its values merge only where they are "
-                                   "equal; (defmergeability {} (a b) true) makes any two mergeable ({})",
+                                   "equal; (defmergeability {} (v1 v2) true) makes any two mergeable ({})",
                                    fd.name, fd.name, combined)});
   }
   const bool one = refused_.size() - refusedFrom_ == 1;
   why = fmt::format("every combination of its goals is unmergeable on the field{} {}", one ? "" : "s", fields);
   for (auto& n : chainNotes()) notes.push_back(std::move(n));
-  diags_.report({Severity::Warning, g->loc, fmt::format("this 'and' reduces to nothing: {}", why), std::move(notes),
+  // A prio-and's alternatives are conjunctions it makes (reduce.cpp): named as its.
+  const char* what = prioAndConj_.count(g) ? "the conjunction of the goals of this 'prio-and'" : "this 'and'";
+  diags_.report({Severity::Warning, g->loc, fmt::format("{} reduces to nothing: {}", what, why), std::move(notes),
                  "an 'and' that reduces to nothing"});
   prog_->emptyGoals.push_back({shortText(g), g->loc, false, why});
 }

@@ -241,7 +241,10 @@ Res Reducer::evalPrioAnd(const Goal* g, Env env) {
   std::vector<const Goal*> alts;
   for (size_t n = g->nkids; n >= 1; --n) {
     const Goal* acc = (*g)[0];
-    for (size_t i = 1; i < n; ++i) acc = goals_.node(GoalForm::And, {acc, (*g)[i]}, g->loc, terms_);
+    for (size_t i = 1; i < n; ++i) {
+      acc = goals_.node(GoalForm::And, {acc, (*g)[i]}, g->loc, terms_);
+      prioAndConj_.insert(acc);
+    }
     alts.push_back(acc);
   }
   return evalPrio(g, alts, env);

@@ -381,6 +381,7 @@ private:
   std::deque<ProductRec> products_;  // stable addresses; holds shared sequences, so not an ArrayArena
   Block* block_ = nullptr;  // the block finish() is filling
   std::vector<MergeSeen> mergeSeen_ = std::vector<MergeSeen>(kMergeSeen);
+  absl::flat_hash_set<const Goal*> prioAndConj_;  // the `and`s evalPrioAnd made (for reportEmptied's words)
   std::vector<char> ruleUsed_, conjUsed_;  // per rule of mod_.rules, mod_.conjRules: some goal used it
   std::vector<Refusal> refused_;
   size_t refusedFrom_ = 0;

@@ -64,7 +64,7 @@ TEST(Emptied, AnAndEveryCombinationOfWhichIsUnmergeableSaysWhichFieldAndHowToMer
   EXPECT_TRUE(has(out, "test.gapps:5:26: note: 'power-mw' is 30 here")) << out;
   EXPECT_TRUE(has(out, "test.gapps:6:23: note: and 5 here")) << out;
   EXPECT_TRUE(has(out, "test.gapps:4:1: note: 'power-mw' has no defmergeability, so two of its values merge only "
-                       "where they are equal; (defmergeability power-mw (a b) true) makes any two mergeable (its "
+                       "where they are equal; (defmergeability power-mw (v1 v2) true) makes any two mergeable (its "
                        "defmerge then combines them)"))
       << out;
   // A program of no pairs is a warning of its own, at the top goal.
@@ -117,6 +117,16 @@ TEST(Emptied, AFalseDefmergeabilityAndSeveralFieldsAreNamed) {
   ASSERT_TRUE(two->ok()) << two->diags.render();
   EXPECT_TRUE(has(two->diags.render(), "unmergeable on the fields 'a' (1 and 2) and 'b' (true and false)"))
       << two->diags.render();
+}
+
+TEST(Emptied, APrioAndsConjunctionIsNamedAsItsOwn) {
+  auto c = compile("(declare-inputs (p bool))\n(declare-action-vector (a int))\n(top-goal (prio-and (do a 1) (do a 2)))\n");
+  ASSERT_TRUE(c->ok()) << c->diags.render();
+  EXPECT_TRUE(has(c->diags.render(), "test.gapps:3:11: warning: the conjunction of the goals of this 'prio-and' "
+                                     "reduces to nothing: every combination of its goals is unmergeable on the field "
+                                     "'a' (1 and 2)"))
+      << c->diags.render();
+  EXPECT_EQ(pairs(*c), Strings{"true -> 1"});  // its fallback, the first goal alone
 }
 
 TEST(Emptied, AnAndWithSomePairLeftIsNotWarnedOf) {
