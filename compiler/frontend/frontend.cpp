@@ -142,6 +142,22 @@ void FrontEnd::pass1(const std::vector<const SExpr*>& forms) {
   mod_.merge.resize(mod_.fields.size());
 }
 
+namespace {
+
+// The top-level forms, in the order the error for an unknown one lists them.
+const std::vector<std::string> kTopLevelForms = {"module", "declare-inputs", "declare-action-vector", "defconst",
+                                                 "defrex", "defgoalr", "defmergeability", "defmerge", "top-goal",
+                                                 "include"};
+
+// "a, b or c"
+std::string wordList(const std::vector<std::string>& words) {
+  std::string s;
+  for (size_t i = 0; i < words.size(); ++i) s += (i == 0 ? "" : i + 1 == words.size() ? " or " : ", ") + words[i];
+  return s;
+}
+
+}  // namespace
+
 void FrontEnd::pass2(const std::vector<const SExpr*>& forms) {
   for (const SExpr* f : forms) {
     if (diags_.tooMany()) throw FatalError{};
@@ -156,13 +172,8 @@ void FrontEnd::pass2(const std::vector<const SExpr*>& forms) {
     else if (h == "top-goal")
       topGoal(f);
     else if (f->isList())
-      diags_.error(f->loc, fmt::format("unknown top-level form '{}': expected module, declare-inputs, "
-                                       "declare-action-vector, defconst, defrex, defgoalr, "
-                                       "defmergeability, defmerge, top-goal or include{}",
-                                       h.empty() ? toString(f) : h,
-                                       didYouMean(h, {"module", "declare-inputs", "declare-action-vector", "defconst",
-                                                      "defrex", "defgoalr", "defmergeability", "defmerge", "top-goal",
-                                                      "include"})));
+      diags_.error(f->loc, fmt::format("unknown top-level form '{}': expected {}{}", h.empty() ? toString(f) : h,
+                                       wordList(kTopLevelForms), didYouMean(h, kTopLevelForms)));
     else
       diags_.error(f->loc, fmt::format("unexpected '{}' at top level: every top-level form is a list", toString(f)));
   }

@@ -173,11 +173,9 @@ public:
   bool broken() const { return broken_; }
 
 private:
-  // '(' or '[', and the head symbol of the list if it has one: "the '(' of 'defgoalr'".
-  static std::string bracketOf(const SExpr* l, bool open) {
-    std::string b = l->square ? (open ? "[" : "]") : (open ? "(" : ")");
-    return b;
-  }
+  // The bracket that opens (or closes) the list l.
+  static std::string bracketOf(const SExpr* l, bool open) { return l->square ? (open ? "[" : "]") : (open ? "(" : ")"); }
+  // The list l for a message, with its head symbol if it has one: "the '(' of 'defgoalr'".
   std::string describe(const SExpr* l) const {
     std::string s = fmt::format("the '{}'", bracketOf(l, true));
     // The list's elements are not gathered yet (it is open): its head is read from the text.

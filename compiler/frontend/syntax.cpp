@@ -161,6 +161,16 @@ RexNameScope FrontEnd::nameScope(const Scope& s) const {
   return out;
 }
 
+namespace {
+
+std::vector<std::string> goalFormNames() {
+  std::vector<std::string> names;
+  for (size_t i = 0; i < kGoalFormCount; ++i) names.push_back(goalFormName(static_cast<GoalForm>(i)));
+  return names;
+}
+
+}  // namespace
+
 // A goal expression, normalized, as a goal tree (goal.h): an n-ary and folded
 // left into binary ones. nullptr after an error.
 const Goal* FrontEnd::goal(const SExpr* e, Scope& scope) {
@@ -244,8 +254,7 @@ const Goal* FrontEnd::goal(const SExpr* e, Scope& scope) {
   }
   diags_.error(e->kids[0]->loc, fmt::format("unknown goal form '{}': expected do, and, or, not, if, ach, maint, "
                                             "prio or prio-and{}",
-                                            h, didYouMean(h, {"do", "and", "or", "not", "if", "ach", "maint", "prio",
-                                                              "prio-and"})));
+                                            h, didYouMean(h, goalFormNames())));
   return nullptr;
 }
 

@@ -259,7 +259,9 @@ TEST(NearMiss, UnknownNamesFunctionsFieldsFormsAndTypes) {
                                          "you mean 'left-speed'?"))
       << field->diags.render();
   auto form = compile(robot("(top-goal (ahc (found-line)))"));
-  EXPECT_TRUE(has(form->diags.render(), "unknown goal form 'ahc'")) << form->diags.render();
+  EXPECT_TRUE(has(form->diags.render(), "unknown goal form 'ahc': expected do, and, or, not, if, ach, maint, prio or "
+                                        "prio-and; did you mean 'ach'?"))
+      << form->diags.render();
   auto type = compile("(declare-inputs (x boool))\n(declare-action-vector (a int))\n(top-goal (do a 1))\n");
   EXPECT_TRUE(has(type->diags.render(), "unknown type 'boool': expected bool, int, (int N), (uint N); did you mean "
                                         "'bool'?"))
