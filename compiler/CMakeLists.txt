@@ -36,7 +36,7 @@ gapps_library(gapps_frontend
   PUBLIC gapps_ir)
 gapps_library(gapps_reduce
   SOURCES reduce/lower_rex.cpp reduce/rule_index.cpp reduce/conditions.cpp reduce/pairs.cpp reduce/reduce.cpp
-          reduce/goals.cpp reduce/merge.cpp reduce/product.cpp reduce/finish.cpp
+          reduce/goals.cpp reduce/merge.cpp reduce/product.cpp reduce/goal_text.cpp reduce/finish.cpp
   PUBLIC gapps_ir)
 gapps_library(gapps_analysis
   SOURCES analysis/smt.cpp analysis/check.cpp analysis/equivalent.cpp analysis/optimize.cpp

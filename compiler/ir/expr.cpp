@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <optional>
 #include <unordered_set>
 
 #include <absl/container/flat_hash_set.h>
@@ -230,27 +231,23 @@ NodeId ExprDag::mkNot(NodeId a) {
 
 static bool sameKind(const ValueType& a, const ValueType& b) { return a.kind == b.kind; }
 
-NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
-  if (op == Op::And || op == Op::Or) return makeBoolNary(op, std::move(args));
-  std::vector<ValueType> t;
-  bool allConst = true;
-  for (NodeId a : args) {
-    t.push_back(nodes_[a].type);
-    allConst = allConst && nodes_[a].op == Op::Const;
-  }
-  ValueType rt;
+// The integer operators' rewrites and result ranges (the banner's table): a
+// node (or kNoNode with *err) when the rewrite or an error decides, else
+// nullopt with *rt the result's range. O(1).
+std::optional<NodeId> ExprDag::intRule(Op op, const std::vector<NodeId>& args, const std::vector<ValueType>& t,
+                                       int k, std::string* err, ValueType* rt) {
   switch (op) {
     case Op::Add:
       if (isConst(args[1]) && nodes_[args[1]].value == 0) return args[0];
       if (isConst(args[0]) && nodes_[args[0]].value == 0) return args[1];
-      rt = ValueType::range(t[0].lo + t[1].lo, t[0].hi + t[1].hi);
+      *rt = ValueType::range(t[0].lo + t[1].lo, t[0].hi + t[1].hi);
       break;
     case Op::Sub:
       if (isConst(args[1]) && nodes_[args[1]].value == 0) return args[0];
       if (args[0] == args[1]) return constInt(0);
-      rt = ValueType::range(t[0].lo - t[1].hi, t[0].hi - t[1].lo);
+      *rt = ValueType::range(t[0].lo - t[1].hi, t[0].hi - t[1].lo);
       break;
-    case Op::Neg: rt = ValueType::range(-t[0].hi, -t[0].lo); break;
+    case Op::Neg: *rt = ValueType::range(-t[0].hi, -t[0].lo); break;
     case Op::Mul: {
       if (isConst(args[1]) && nodes_[args[1]].value == 1) return args[0];
       if (isConst(args[0]) && nodes_[args[0]].value == 1) return args[1];
@@ -260,23 +257,23 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
         *err = "the product needs more than 64 bits";
         return kNoNode;
       }
-      rt = ValueType::range(*std::min_element(p, p + 4), *std::max_element(p, p + 4));
+      *rt = ValueType::range(*std::min_element(p, p + 4), *std::max_element(p, p + 4));
       break;
     }
     case Op::Abs:
       if (t[0].lo >= 0) return args[0];
-      rt = t[0].hi <= 0 ? ValueType::range(-t[0].hi, -t[0].lo)
-                        : ValueType::range(0, std::max(-t[0].lo, t[0].hi));
+      *rt = t[0].hi <= 0 ? ValueType::range(-t[0].hi, -t[0].lo)
+                         : ValueType::range(0, std::max(-t[0].lo, t[0].hi));
       break;
     case Op::Min:
       if (args[0] == args[1] || t[0].hi <= t[1].lo) return args[0];
       if (t[1].hi <= t[0].lo) return args[1];
-      rt = ValueType::range(std::min(t[0].lo, t[1].lo), std::min(t[0].hi, t[1].hi));
+      *rt = ValueType::range(std::min(t[0].lo, t[1].lo), std::min(t[0].hi, t[1].hi));
       break;
     case Op::Max:
       if (args[0] == args[1] || t[0].lo >= t[1].hi) return args[0];
       if (t[1].lo >= t[0].hi) return args[1];
-      rt = ValueType::range(std::max(t[0].lo, t[1].lo), std::max(t[0].hi, t[1].hi));
+      *rt = ValueType::range(std::max(t[0].lo, t[1].lo), std::max(t[0].hi, t[1].hi));
       break;
     case Op::Shl: {
       i128 lo, hi;
@@ -285,12 +282,12 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
         return kNoNode;
       }
       if (k == 0) return args[0];
-      rt = ValueType::range(lo, hi);
+      *rt = ValueType::range(lo, hi);
       break;
     }
     case Op::Shr:
       if (k == 0) return args[0];
-      rt = ValueType::range(t[0].lo >> std::min(k, 126), t[0].hi >> std::min(k, 126));
+      *rt = ValueType::range(t[0].lo >> std::min(k, 126), t[0].hi >> std::min(k, 126));
       break;
     case Op::BitAnd:
     case Op::BitOr:
@@ -298,7 +295,7 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
       bool sgn = t[0].isSigned || t[1].isSigned;
       int w = 0;
       for (const ValueType& x : t) w = std::max(w, sgn && !x.isSigned ? x.width + 1 : x.width);
-      rt = ValueType::declared(w, sgn);
+      *rt = ValueType::declared(w, sgn);
       break;
     }
     case Op::BitNot:
@@ -309,11 +306,21 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
           *err = fmt::format("bitnot within {} bits of a value in [{}, {}]", k, toString(t[0].lo), toString(t[0].hi));
           return kNoNode;
         }
-        rt = ValueType::range(pow2(k) - 1 - t[0].hi, pow2(k) - 1 - t[0].lo);
+        *rt = ValueType::range(pow2(k) - 1 - t[0].hi, pow2(k) - 1 - t[0].lo);
       } else {
-        rt = ValueType::range(-t[0].hi - 1, -t[0].lo - 1);
+        *rt = ValueType::range(-t[0].hi - 1, -t[0].lo - 1);
       }
       break;
+    default: break;
+  }
+  return std::nullopt;
+}
+
+// The comparisons', the Boolean operators' and the multiplexer's rewrites and
+// result types, as intRule. O(1).
+std::optional<NodeId> ExprDag::boolRule(Op op, const std::vector<NodeId>& args, const std::vector<ValueType>& t,
+                                        std::string* err, ValueType* rt) {
+  switch (op) {
     case Op::Eq:
     case Op::Ne:
     case Op::Lt:
@@ -322,7 +329,7 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
         *err = "operands of a comparison must have the same type";
         return kNoNode;
       }
-      rt = ValueType::boolean();
+      *rt = ValueType::boolean();
       const bool eq = op == Op::Eq, ne = op == Op::Ne, lt = op == Op::Lt;
       if (args[0] == args[1]) return constBool(eq || op == Op::Le);
       if (t[0].kind == VType::Int) {
@@ -336,7 +343,7 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
     }
     case Op::Not: {
       const Node& n = nodes_[args[0]];
-      rt = ValueType::boolean();
+      *rt = ValueType::boolean();
       switch (n.op) {
         case Op::Not: return n.args[0];
         case Op::Eq: return make(Op::Ne, n.args, err);
@@ -348,7 +355,7 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
       break;
     }
     case Op::Xor:
-      rt = ValueType::boolean();
+      *rt = ValueType::boolean();
       if (args[0] == args[1]) return constBool(false);
       if (isFalse(args[0])) return args[1];
       if (isFalse(args[1])) return args[0];
@@ -364,14 +371,36 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
       if (t[1].kind == VType::Bool) {
         if (isTrue(args[1]) && isFalse(args[2])) return args[0];
         if (isFalse(args[1]) && isTrue(args[2])) return mkNot(args[0]);
-        rt = ValueType::boolean();
+        *rt = ValueType::boolean();
       } else if (t[1].kind == VType::Str) {
-        rt = ValueType::string();
+        *rt = ValueType::string();
       } else {
-        rt = ValueType::range(std::min(t[1].lo, t[2].lo), std::max(t[1].hi, t[2].hi));
+        *rt = ValueType::range(std::min(t[1].lo, t[2].lo), std::max(t[1].hi, t[2].hi));
       }
       break;
     }
+    default: break;
+  }
+  return std::nullopt;
+}
+
+NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
+  if (op == Op::And || op == Op::Or) return makeBoolNary(op, std::move(args));
+  std::vector<ValueType> t;
+  bool allConst = true;
+  for (NodeId a : args) {
+    t.push_back(nodes_[a].type);
+    allConst = allConst && nodes_[a].op == Op::Const;
+  }
+  ValueType rt;
+  switch (op) {
+    case Op::Add: case Op::Sub: case Op::Neg: case Op::Mul: case Op::Abs: case Op::Min: case Op::Max:
+    case Op::Shl: case Op::Shr: case Op::BitAnd: case Op::BitOr: case Op::BitXor: case Op::BitNot:
+      if (std::optional<NodeId> d = intRule(op, args, t, k, err, &rt)) return *d;
+      break;
+    case Op::Eq: case Op::Ne: case Op::Lt: case Op::Le: case Op::Not: case Op::Xor: case Op::Mux:
+      if (std::optional<NodeId> d = boolRule(op, args, t, err, &rt)) return *d;
+      break;
     case Op::Const:
     case Op::Input:
     case Op::Chosen:

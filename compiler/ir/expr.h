@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -104,6 +105,11 @@ private:
   NodeId complementOf(NodeId a) const;
   NodeId findComplement(NodeId a) const;
   NodeId makeBoolNary(Op op, std::vector<NodeId> args);
+  // make()'s rewrites and result types, by operator family (expr.cpp).
+  std::optional<NodeId> intRule(Op op, const std::vector<NodeId>& args, const std::vector<ValueType>& t, int k,
+                                std::string* err, ValueType* rt);
+  std::optional<NodeId> boolRule(Op op, const std::vector<NodeId>& args, const std::vector<ValueType>& t,
+                                 std::string* err, ValueType* rt);
 
   // The hash-consing table. A key is looked up as a KeyView over the caller's
   // operands (heterogeneous lookup), so that a lookup, which the simplifier makes

@@ -1,6 +1,6 @@
-// The end of the reduction: every pair of the top goal resolved under its
-// bindings, its condition and actions lowered to the expression DAG, false
-// pairs dropped, then the string tables of the fields (reducer.h).
+// The reduction's final lowering (finish.h): every pair of the top goal
+// resolved under its bindings, its condition and actions lowered to the
+// expression DAG, false pairs dropped, then the string tables of the fields.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -9,11 +9,40 @@
 #include <unordered_set>
 #include <vector>
 
-#include "reduce/reducer.h"
+#include "reduce/finish.h"
 
 namespace gapps::reduction {
 
-NodeId Reducer::lowerCond(const CondNode* c, Env env, bool real) {
+std::string termGrowthMessage(const std::string& where) {
+  return fmt::format("a term grows past {} levels of nesting or {} nodes in {} (a rule that wraps its "
+                     "variables, or uses one twice, at each step without end?)",
+                     kMaxTermDepth, kMaxTermSize, where);
+}
+
+const Term* instantiateMerge(TermArena& terms, const MergeDef& d, const Term* a, const Term* b) {
+  int base = terms.freshVars(d.nvars);
+  Env e = terms.bind(terms.bind(nullptr, base, a), base + 1, b);
+  return terms.instantiateResolved(d.body, base, e);
+}
+
+Finisher::Finisher(const Module& mod, Program& prog, RexLowering& lower, TermArena& terms, DiagEngine& diags,
+                   const GoalTexts& texts)
+    : mod_(mod), prog_(prog), lower_(lower), terms_(terms), diags_(diags), texts_(texts) {
+  for (const FieldDecl& f : mod_.fields) fieldTypes_.push_back(f.type.valueType());
+}
+
+void Finisher::growthError(Loc at, const char* what) {
+  if (terms_.takeOverflowReport()) diags_.error(at, termGrowthMessage(what));
+  throw LimitError{};
+}
+
+const Term* Finisher::mergeBody(const MergeDef& d, const Term* a, const Term* b) {
+  const Term* r = instantiateMerge(terms_, d, a, b);
+  checkGrowth(d.loc, "a merge");
+  return r;
+}
+
+NodeId Finisher::lowerCond(const CondNode* c, Env env, bool real) {
   if (c->ground) {
     NodeId& slot = c->lowered[real ? 1 : 0];
     if (slot == CondNode::kUnlowered) slot = lowerCondUncached(c, env, real);
@@ -22,16 +51,16 @@ NodeId Reducer::lowerCond(const CondNode* c, Env env, bool real) {
   return lowerCondUncached(c, env, real);
 }
 
-bool Reducer::collectAnd(const CondNode* c, Env env, bool real, NodeId* stop) {
+bool Finisher::collectAnd(const CondNode* c, Env env, bool real, NodeId* stop) {
   const bool r = real || c->product;
   return pushOperand(c->a, env, r, stop) && pushOperand(c->b, env, r, stop);
 }
 
-bool Reducer::pushOperand(const CondNode* k, Env env, bool real, NodeId* stop) {
+bool Finisher::pushOperand(const CondNode* k, Env env, bool real, NodeId* stop) {
   if (k->kind == CondNode::And && !(k->ground && k->lowered[real ? 1 : 0] != CondNode::kUnlowered))
     return collectAnd(k, env, real, stop);
   NodeId n = lowerCond(k, env, real);
-  if (n == kNoNode || prog_->dag.isFalse(n)) {
+  if (n == kNoNode || prog_.dag.isFalse(n)) {
     *stop = n;
     return false;
   }
@@ -42,15 +71,15 @@ bool Reducer::pushOperand(const CondNode* k, Env env, bool real, NodeId* stop) {
 // The conjunction of the operands on opsStack_ above `at`, popped; `stop` if
 // collecting them stopped. One vector of the exact size per condition rather
 // than one grown operand by operand.
-NodeId Reducer::popAnd(size_t at, bool ok, NodeId stop) {
+NodeId Finisher::popAnd(size_t at, bool ok, NodeId stop) {
   std::vector<NodeId> ops(opsStack_.begin() + static_cast<ptrdiff_t>(at), opsStack_.end());
   opsStack_.resize(at);
   if (!ok) return stop;
-  return prog_->dag.mkAnd(std::move(ops));
+  return prog_.dag.mkAnd(std::move(ops));
 }
 
-NodeId Reducer::lowerCondUncached(const CondNode* c, Env env, bool real) {
-  ExprDag& dag = prog_->dag;
+NodeId Finisher::lowerCondUncached(const CondNode* c, Env env, bool real) {
+  ExprDag& dag = prog_.dag;
   switch (c->kind) {
     case CondNode::True: return dag.trueNode();
     case CondNode::Leaf: return lowerTerm(c->term, env, true);
@@ -90,7 +119,7 @@ NodeId Reducer::lowerCondUncached(const CondNode* c, Env env, bool real) {
   return kNoNode;
 }
 
-NodeId Reducer::lowerTerm(const Term* t, Env env, bool isBool) {
+NodeId Finisher::lowerTerm(const Term* t, Env env, bool isBool) {
   const Term* r = terms_.resolve(t, env);
   checkGrowth(t->loc, "a Rex expression");
   if (!r->ground) {
@@ -99,13 +128,19 @@ NodeId Reducer::lowerTerm(const Term* t, Env env, bool isBool) {
                  fmt::format("compile-time variable '{}' is never bound in the derivation of this pair",
                              v && v->name ? *v->name : "?"),
                  r == v ? std::vector<std::pair<Loc, std::string>>{}
-                        : std::vector<std::pair<Loc, std::string>>{{t->loc, fmt::format("in '{}'", shortText(r))}});
+                        : std::vector<std::pair<Loc, std::string>>{{t->loc, fmt::format("in '{}'", texts_.shortText(r))}});
     return kNoNode;
   }
   return isBool ? lower_.lowerBool(r) : lower_.lower(r);
 }
 
-NodeId Reducer::lowerAction(const Term* t, Env env, size_t field) {
+namespace {
+
+const char* kindText(VType k) { return k == VType::Bool ? "bool" : k == VType::Str ? "a string" : "an integer"; }
+
+}  // namespace
+
+NodeId Finisher::lowerAction(const Term* t, Env env, size_t field) {
   const FieldDecl& f = mod_.fields[field];
   const Term* r = terms_.resolve(t, env);
   // A bool field takes the literals 0 and 1 too; any other value must have the
@@ -113,12 +148,10 @@ NodeId Reducer::lowerAction(const Term* t, Env env, size_t field) {
   const bool literal01 = r->kind == TermKind::Int && (r->ival == 0 || r->ival == 1);
   NodeId n = lowerTerm(t, env, f.type.kind == VType::Bool && literal01);
   if (n == kNoNode) return n;
-  const ValueType& vt = prog_->dag.node(n).type;
+  const ValueType& vt = prog_.dag.node(n).type;
   if (vt.kind != f.type.kind) {
-    const char* want = f.type.kind == VType::Bool ? "bool" : f.type.kind == VType::Str ? "a string" : "an integer";
-    diags_.error(r->loc, fmt::format("field '{}' of type {} takes {}, but '{}' is {}", f.name, f.type.str(), want,
-                                     shortText(r),
-                                     vt.kind == VType::Bool ? "bool" : vt.kind == VType::Str ? "a string" : "an integer"));
+    diags_.error(r->loc, fmt::format("field '{}' of type {} takes {}, but '{}' is {}", f.name, f.type.str(),
+                                     kindText(f.type.kind), texts_.shortText(r), kindText(vt.kind)));
     return kNoNode;
   }
   if (vt.kind == VType::Int) {
@@ -130,7 +163,7 @@ NodeId Reducer::lowerAction(const Term* t, Env env, size_t field) {
       diags_.report({Severity::Warning, r->loc,
                      fmt::format("the value '{}' in [{}, {}] does not fit field '{}' of type {}: it is "
                                  "stored modulo 2^{}",
-                                 shortText(r), toString(vt.lo), toString(vt.hi), f.name, f.type.str(),
+                                 texts_.shortText(r), toString(vt.lo), toString(vt.hi), f.name, f.type.str(),
                                  f.type.width),
                      {}, "a value that does not fit its field", true, vt.lo, vt.hi});
   }
@@ -140,42 +173,21 @@ NodeId Reducer::lowerAction(const Term* t, Env env, size_t field) {
 // The text of a pair's goal and its head (Origin::head). Pairs of a memoized
 // goal share its (ground, resolved once) goal term, so both are made once per
 // goal term, not once per pair.
-const std::pair<std::string, std::string>& Reducer::originText(const Term* goal) {
+const std::pair<std::string, std::string>& Finisher::originText(const Term* goal) {
   auto it = originText_.find(goal);
-  if (it == originText_.end()) it = originText_.emplace(goal, std::make_pair(goalText(goal), goalHead(goal))).first;
+  if (it == originText_.end()) it = originText_.emplace(goal, std::make_pair(texts_.goalText(goal), texts_.goalHead(goal))).first;
   return it->second;
 }
 
-namespace {
-
-std::string atomText(const Term* t) {
-  while (t->isList() && t->size() > 0) t = t->kids[0];
-  if (t->kind == TermKind::Int) return toString(t->ival);
-  return t->name ? *t->name : std::string();
-}
-
-}  // namespace
-
-std::string Reducer::goalHead(const Term* g) const {
-  const std::optional<GoalForm> f = headForm(g);
-  if ((f == GoalForm::Ach || f == GoalForm::Maint) && g->size() > 1) return g->head() + "_" + atomText(g->kids[1]);
-  if (f == GoalForm::And && g->size() > 1) {
-    std::string s;
-    for (size_t i = 1; i < g->size(); ++i) s += (i > 1 ? "_and_" : "") + goalHead(g->kids[i]);
-    return s;
-  }
-  return atomText(g);
-}
-
-void Reducer::finish(const Seq& top) {
+void Finisher::finish(const Seq& top) {
   WrapStack wraps;
-  block_ = &prog_->top;
+  block_ = &prog_.top;
   if (top) finishSeq(*top, wraps);
-  if (prog_->products.empty()) prog_->top.items.clear();  // a flat program: the pairs in order
+  if (prog_.products.empty()) prog_.top.items.clear();  // a flat program: the pairs in order
   buildStringTables();
 }
 
-void Reducer::finishSeq(const SeqNode& s, WrapStack& wraps) {
+void Finisher::finishSeq(const SeqNode& s, WrapStack& wraps) {
   switch (s.kind) {
     case SeqNode::Leaf:
       for (const RawPair* p = s.leafPairs(); p != s.leafPairs() + s.size; ++p) {
@@ -196,7 +208,7 @@ void Reducer::finishSeq(const SeqNode& s, WrapStack& wraps) {
   }
 }
 
-NodeId Reducer::lowerUnder(WrapStack& w, const RawPair& p) {
+NodeId Finisher::lowerUnder(WrapStack& w, const RawPair& p) {
   const bool own = p.cond->kind != CondNode::True;  // conds_.conj(wk, true) is wk
   if (w.conds.empty()) return lowerCond(p.cond, p.env, false);
   if (w.conds.size() == 1 && !own) return lowerCond(w.conds[0], p.env, false);
@@ -214,7 +226,7 @@ NodeId Reducer::lowerUnder(WrapStack& w, const RawPair& p) {
   return popAnd(at, ok, stop);
 }
 
-void Reducer::finishPair(const RawPair& p, NodeId c) {
+void Finisher::finishPair(const RawPair& p, NodeId c) {
   Pair out;
   out.cond = c;
   out.action.reserve(mod_.fields.size());
@@ -224,24 +236,24 @@ void Reducer::finishPair(const RawPair& p, NodeId c) {
     ok = ok && (!p.act[i] || a != kNoNode);
     out.action.push_back(a);
   }
-  if (!ok || prog_->dag.isFalse(c)) return;
+  if (!ok || prog_.dag.isFalse(c)) return;
   out.origin = originOf(p);
-  block_->items.push_back({Item::PairItem, static_cast<uint32_t>(prog_->pairs.size())});
-  prog_->pairs.push_back(std::move(out));
+  block_->items.push_back({Item::PairItem, static_cast<uint32_t>(prog_.pairs.size())});
+  prog_.pairs.push_back(std::move(out));
 }
 
-Origin Reducer::originOf(const RawPair& p) {
+Origin Finisher::originOf(const RawPair& p) {
   const OriginRec* o = p.origin;
   if (!o->goal) return {"top-goal", o->ruleLoc, o->formLoc, "top"};
   const auto& [text, head] = originText(terms_.resolve(o->goal, p.env));
   return {text, o->ruleLoc, o->formLoc, head};
 }
 
-void Reducer::finishProduct(const RawPair& it, NodeId c) {
-  if (c == kNoNode || prog_->dag.isFalse(c)) return;
-  const size_t pairsAt = prog_->pairs.size();
-  const size_t productsAt = prog_->products.size();
-  prog_->products.emplace_back();  // its place, before the products in its parts
+void Finisher::finishProduct(const RawPair& it, NodeId c) {
+  if (c == kNoNode || prog_.dag.isFalse(c)) return;
+  const size_t pairsAt = prog_.pairs.size();
+  const size_t productsAt = prog_.products.size();
+  prog_.products.emplace_back();  // its place, before the products in its parts
   Product pd;
   pd.cond = c;
   pd.origin = originOf(it);
@@ -261,16 +273,16 @@ void Reducer::finishProduct(const RawPair& it, NodeId c) {
     pd.parts.push_back(std::move(b));
   }
   if (!ok) {
-    prog_->pairs.resize(pairsAt);
-    prog_->products.resize(productsAt);
+    prog_.pairs.resize(pairsAt);
+    prog_.products.resize(productsAt);
     return;
   }
   if (!buildMerges(pd, o->product->flatOrigin)) {
-    prog_->pairs.resize(pairsAt);
-    prog_->products.resize(productsAt);
+    prog_.pairs.resize(pairsAt);
+    prog_.products.resize(productsAt);
     return;
   }
-  prog_->products[productsAt] = std::move(pd);
+  prog_.products[productsAt] = std::move(pd);
   block_->items.push_back({Item::ProductItem, static_cast<uint32_t>(productsAt)});
 }
 
@@ -280,14 +292,14 @@ void Reducer::finishProduct(const RawPair& it, NodeId c) {
 // of one type, the range of the values any setter can give it; the body is
 // the defmerge's, lowered once per setter after the first. Cost: O(parts x
 // body) nodes per merged field, where the cross product has a body per pair.
-bool Reducer::buildMerges(Product& pd, const OriginRec* orig) {
-  ExprDag& dag = prog_->dag;
+bool Finisher::buildMerges(Product& pd, const OriginRec* orig) {
+  ExprDag& dag = prog_.dag;
   std::vector<std::vector<char>> sets;  // per part, the fields it may set: once, not per field
   for (size_t f = 0; f < mod_.fields.size(); ++f) {
     const MergeDef& mf = mod_.merge[f];
     if (!mf.body || mod_.fields[f].type.kind == VType::Str) continue;
     if (sets.empty())
-      for (const Block& part : pd.parts) sets.push_back(fieldsSetIn(*prog_, part));
+      for (const Block& part : pd.parts) sets.push_back(fieldsSetIn(prog_, part));
     std::vector<size_t> setters;
     for (size_t m = 0; m < pd.parts.size(); ++m)
       if (sets[m][f]) setters.push_back(m);
@@ -303,7 +315,7 @@ bool Reducer::buildMerges(Product& pd, const OriginRec* orig) {
     if (!isBool) {
       i128 lo = mod_.fields[f].dflt, hi = lo;
       for (size_t m : setters) {
-        const ValueType r = exactRange(*prog_, pd.parts[m], f);
+        const ValueType r = exactRange(prog_, pd.parts[m], f);
         lo = std::min(lo, r.lo);
         hi = std::max(hi, r.hi);
       }
@@ -315,7 +327,7 @@ bool Reducer::buildMerges(Product& pd, const OriginRec* orig) {
     mg.set.assign(pd.parts.size(), kNoNode);
     for (size_t m : setters) {
       mg.value[m] = dag.addChosen(t);
-      mg.set[m] = alwaysSets(*prog_, pd.parts[m], f) ? dag.constBool(true) : dag.addChosen(ValueType::boolean());
+      mg.set[m] = alwaysSets(prog_, pd.parts[m], f) ? dag.constBool(true) : dag.addChosen(ValueType::boolean());
     }
     std::string err;
     // Every setter always sets the field and the merge is one associative
@@ -364,15 +376,15 @@ bool Reducer::buildMerges(Product& pd, const OriginRec* orig) {
   return true;
 }
 
-void Reducer::buildStringTables() {
-  const ExprDag& dag = prog_->dag;
-  prog_->stringTables.assign(mod_.fields.size(), {});
+void Finisher::buildStringTables() {
+  const ExprDag& dag = prog_.dag;
+  prog_.stringTables.assign(mod_.fields.size(), {});
   for (size_t f = 0; f < mod_.fields.size(); ++f) {
     if (mod_.fields[f].type.kind != VType::Str) continue;
     std::unordered_set<NodeId> seen;
     std::vector<std::string> found;
     std::vector<NodeId> stack;
-    for (const Pair& p : prog_->pairs)
+    for (const Pair& p : prog_.pairs)
       if (p.action[f] != kNoNode) stack.push_back(p.action[f]);
     while (!stack.empty()) {
       NodeId n = stack.back();
@@ -393,7 +405,7 @@ void Reducer::buildStringTables() {
       if (la == lb) return a < b;
       return la < lb;
     });
-    std::vector<std::string>& table = prog_->stringTables[f];
+    std::vector<std::string>& table = prog_.stringTables[f];
     table.push_back(mod_.fields[f].dfltString);
     for (const std::string& s : found)
       if (std::find(table.begin(), table.end(), s) == table.end()) table.push_back(s);

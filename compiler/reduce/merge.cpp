@@ -302,9 +302,7 @@ Reducer::MergeSeen* Reducer::mergeSeen(size_t i, const Term* a, const Term* b, E
 }
 
 const Term* Reducer::mergeBody(const MergeDef& d, const Term* a, const Term* b) {
-  int base = terms_.freshVars(d.nvars);
-  Env e = terms_.bind(terms_.bind(nullptr, base, a), base + 1, b);
-  const Term* r = terms_.instantiateResolved(d.body, base, e);
+  const Term* r = instantiateMerge(terms_, d, a, b);
   checkGrowth(d.loc, "a merge");
   return r;
 }

@@ -456,6 +456,44 @@ bool Reducer::chainOrderKeepsValues(Chain& c, const std::vector<ChainGroup>& gro
   return true;
 }
 
+// What evalAnd makes of the conjuncts so far, while the chain is taken as
+// evalAnd takes it (chainPrefix), and how they are coupled: conjuncts 0 ..
+// first are one group (its fields firstSet, variables firstVars, program
+// firstRes, or acc itself while firstIsAcc), and each later one a group of
+// its own (its Link's own). An independent conjunct is a group of its own; one
+// coupled with every group joins them all in one. The first group's own
+// programs are consumed by its cross products.
+struct Reducer::ChainPrefix {
+  Res acc;
+  size_t first = 0;
+  Res firstRes;
+  bool firstIsAcc = true;
+  uint64_t firstSet = 0;
+  std::vector<int> firstVars;
+  uint64_t accSet = 0;  // the fields of all the groups
+
+  // The first group's program kept apart from acc, which is about to change.
+  void keepFirst(Conditions& conds) {
+    if (!firstIsAcc) return;
+    acc = shared(conds, std::move(acc));
+    firstRes = copyOf(acc);
+    firstIsAcc = false;
+  }
+  // Every group joined in one with conjunct k. Its fields: those of acc's
+  // pairs where k is bound (its own are not known apart), else those the
+  // groups and k may set (a cross product drops pairs, never adds a field).
+  void joinAll(Chain& c, Conditions& conds, size_t k) {
+    for (size_t j = first + 1; j <= k; ++j) {
+      if (!c.links[j].vars.empty()) firstVars = joined(firstVars, c.links[j].vars);
+      c.links[j].known = 0;
+    }
+    first = k;
+    if (!firstIsAcc) firstRes = Res{};
+    firstIsAcc = true;
+    firstSet = accSet = c.links[k].bound ? setOf(view(conds, acc)) : accSet | c.links[k].set;
+  }
+};
+
 Res Reducer::evalChain(const Goal* g, Env env) {
   Chain c;
   c.env = env;
@@ -487,74 +525,53 @@ Res Reducer::evalChain(const Goal* g, Env env) {
   }
 
   if (!chainOwn(c, 0)) return {};
-  // Until a conjunct is coupled with some groups and not others, `acc` is what
-  // evalAnd makes of the conjuncts so far, and the groups say how they are
-  // coupled: conjuncts 0 .. first are one group (its fields firstSet,
-  // variables firstVars, program firstRes, or acc itself while firstIsAcc),
-  // and each later one a group of its own (own[j]). An independent conjunct
-  // is a group of its own; one coupled with every group joins them all in
-  // one. The first group's own programs are consumed by its cross products.
-  Res acc = std::move(c.links[0].own);
+  ChainPrefix pf;
+  pf.acc = std::move(c.links[0].own);
   c.links[0].known = 0;
-  size_t first = 0;
-  Res firstRes;
-  bool firstIsAcc = true;
-  uint64_t firstSet = c.links[0].set;
-  std::vector<int> firstVars = c.links[0].vars;
-  uint64_t accSet = firstSet;  // the fields of all the groups
-  // The first group's program kept apart from acc, which is about to change.
-  auto keepFirst = [&]() {
-    if (!firstIsAcc) return;
-    acc = shared(conds_, std::move(acc));
-    firstRes = copyOf(acc);
-    firstIsAcc = false;
-  };
-  // Every group joined in one with conjunct k. Its fields: those of acc's
-  // pairs where k is bound (its own are not known apart), else those the
-  // groups and k may set (a cross product drops pairs, never adds a field).
-  auto joinAll = [&](size_t k) {
-    for (size_t j = first + 1; j <= k; ++j) {
-      if (!c.links[j].vars.empty()) firstVars = joined(firstVars, c.links[j].vars);
-      c.links[j].known = 0;
-    }
-    first = k;
-    if (!firstIsAcc) firstRes = Res{};
-    firstIsAcc = true;
-    firstSet = accSet = c.links[k].bound ? setOf(view(conds_, acc)) : accSet | c.links[k].set;
-  };
+  pf.firstSet = pf.accSet = c.links[0].set;
+  pf.firstVars = c.links[0].vars;
   size_t k = 1;
+  if (!chainPrefix(c, pf, &k)) return {};
+  if (k == n) return std::move(pf.acc);
+  return chainRegroup(c, g, pf, k);
+}
+
+bool Reducer::chainPrefix(Chain& c, ChainPrefix& pf, size_t* stop) {
+  const size_t n = c.links.size();
+  const Env env = c.env;
+  size_t k = *stop;
   for (; k < n; ++k) {
     Chain::Link& l = c.links[k];
-    const size_t ngroups = k - first;
+    const size_t ngroups = k - pf.first;
     const OriginRec* orig = origin(l.andGoal->loc);
     if (l.bound) {
-      size_t sharing = meet(firstVars, l.vars);
-      for (size_t j = first + 1; j < k; ++j) sharing += meet(c.links[j].vars, l.vars);
+      size_t sharing = meet(pf.firstVars, l.vars);
+      for (size_t j = pf.first + 1; j < k; ++j) sharing += meet(c.links[j].vars, l.vars);
       if (ngroups >= 2 && sharing < ngroups) break;
-      acc = crossPerEnv(std::move(acc), l.goal, orig, l.andGoal, nullptr);
-      if (acc.size() == 0) return {};
-      joinAll(k);
+      pf.acc = crossPerEnv(std::move(pf.acc), l.goal, orig, l.andGoal, nullptr);
+      if (pf.acc.size() == 0) return false;
+      pf.joinAll(c, conds_, k);
       continue;
     }
-    if (!chainOwn(c, k)) return {};
+    if (!chainOwn(c, k)) return false;
     uint64_t flat;
     size_t pairs;
-    const bool small = smaller(view(conds_, acc), view(conds_, l.own), &flat, &pairs);
-    if (small && independent(view(conds_, acc), view(conds_, l.own))) {
-      keepFirst();
+    const bool small = smaller(view(conds_, pf.acc), view(conds_, l.own), &flat, &pairs);
+    if (small && independent(view(conds_, pf.acc), view(conds_, l.own))) {
+      pf.keepFirst(conds_);
       checkSize(pairs, l.andGoal);
-      acc = makeProduct(std::move(acc), copyOf(l.own), flat, pairs, orig, env, l.andGoal);
-      accSet |= l.set;
+      pf.acc = makeProduct(std::move(pf.acc), copyOf(l.own), flat, pairs, orig, env, l.andGoal);
+      pf.accSet |= l.set;
       continue;
     }
     // Coupled with some groups and not others (the fields of none: nothing to
     // test). Tested only where the product was smaller: otherwise one side is
     // a pair or two, and crossing is what evalAnd does and near as small.
-    bool apart = (accSet & l.set) == 0;
+    bool apart = (pf.accSet & l.set) == 0;
     if (small && !apart && ngroups >= 2) {
       const PairSpan ps = view(conds_, l.own);
-      size_t nc = coupled(firstRes, firstSet, ps, l.set);
-      for (size_t j = first + 1; j < k; ++j) nc += coupled(c.links[j].own, c.links[j].set, ps, l.set);
+      size_t nc = coupled(pf.firstRes, pf.firstSet, ps, l.set);
+      for (size_t j = pf.first + 1; j < k; ++j) nc += coupled(c.links[j].own, c.links[j].set, ps, l.set);
       if (nc > 0 && nc < ngroups) break;
       apart = nc == 0;
     }
@@ -562,25 +579,31 @@ Res Reducer::evalChain(const Goal* g, Env env) {
     // the second case, independent of them all, still a group of its own (a
     // later conjunct may couple with one group and not another).
     if (apart) {
-      keepFirst();
-      acc = crossFlat(std::move(acc), copyOf(l.own), orig, env, l.andGoal);
-      accSet |= l.set;
+      pf.keepFirst(conds_);
+      pf.acc = crossFlat(std::move(pf.acc), copyOf(l.own), orig, env, l.andGoal);
+      pf.accSet |= l.set;
     } else {
-      acc = crossFlat(std::move(acc), std::move(l.own), orig, env, l.andGoal);
-      joinAll(k);
+      pf.acc = crossFlat(std::move(pf.acc), std::move(l.own), orig, env, l.andGoal);
+      pf.joinAll(c, conds_, k);
     }
-    if (acc.size() == 0) return {};
+    if (pf.acc.size() == 0) return false;
   }
-  if (k == n) return acc;
+  *stop = k;
+  return true;
+}
+
+Res Reducer::chainRegroup(Chain& c, const Goal* g, ChainPrefix& pf, size_t k) {
+  const size_t n = c.links.size();
+  const Env env = c.env;
   // Regrouped from conjunct k on: the groups so far as ChainGroups, then chainJoin.
-  keepFirst();
+  pf.keepFirst(conds_);
   c.record = true;
-  c.base = copyOf(firstRes);
-  c.baseEnd = first;
+  c.base = copyOf(pf.firstRes);
+  c.baseEnd = pf.first;
   std::vector<ChainGroup> groups;
-  groups.push_back({{}, firstVars, std::move(firstRes), firstSet});
-  for (size_t j = 0; j <= first; ++j) groups[0].members.push_back(static_cast<uint32_t>(j));
-  for (size_t j = first + 1; j < k; ++j)
+  groups.push_back({{}, pf.firstVars, std::move(pf.firstRes), pf.firstSet});
+  for (size_t j = 0; j <= pf.first; ++j) groups[0].members.push_back(static_cast<uint32_t>(j));
+  for (size_t j = pf.first + 1; j < k; ++j)
     groups.push_back({{static_cast<uint32_t>(j)}, c.links[j].vars, copyOf(c.links[j].own), c.links[j].set});
   for (; k < n; ++k)
     if (!chainJoin(c, groups, k)) return {};

@@ -54,16 +54,15 @@ namespace gapps::reduction {
 
 Reducer::Reducer(std::shared_ptr<const Module> mod, TermArena& terms, DiagEngine& diags, const ReduceOptions& opts)
     : mod_(*mod), terms_(terms), diags_(diags), opts_(opts), prog_(std::make_unique<Program>()),
-      lower_(mod_, prog_->dag, terms_, diags_), conds_(terms_), rules_(mod_) {
+      lower_(mod_, prog_->dag, terms_, diags_), texts_(terms_), finisher_(mod_, *prog_, lower_, terms_, diags_, texts_),
+      conds_(terms_), rules_(mod_) {
   prog_->module = std::move(mod);
   trueNode_ = conds_.trueNode();
   notSym_ = terms_.sym("not", Loc{});
   eqSym_ = terms_.sym("=", Loc{});
   andSym_ = terms_.sym("and", Loc{});
-  for (size_t i = 0; i < kGoalFormCount; ++i) formNames_[i] = terms_.intern(goalFormName(static_cast<GoalForm>(i)));
-  maintName_ = formNames_[static_cast<size_t>(GoalForm::Maint)];
+  maintName_ = texts_.formName(GoalForm::Maint);
   terms_.enableGrowthChecks();  // from here on terms are built by substitution: term.h
-  for (const FieldDecl& f : mod_.fields) fieldTypes_.push_back(f.type.valueType());
 }
 
 std::unique_ptr<Program> Reducer::run() {
@@ -71,7 +70,7 @@ std::unique_ptr<Program> Reducer::run() {
   try {
     ctx_ = {nullptr, Loc{}};
     const Goal* top = goals_.instantiate(mod_.topGoal, terms_.freshVars(mod_.topVars), nullptr, terms_);
-    finish(eval(top, nullptr).toSeq());
+    finisher_.finish(eval(top, nullptr).toSeq());
   } catch (const LimitError&) {
   }
   return std::move(prog_);
@@ -105,41 +104,10 @@ void Reducer::sizeError(const Goal* g) {
 void Reducer::growthError(Loc at, const char* what, const Term* goal) {
   if (terms_.takeOverflowReport()) {
     std::string where = goal ? fmt::format("the reduction of '{}'", shortText(goal)) : std::string(what);
-    diags_.error(at,
-                 fmt::format("a term grows past {} levels of nesting or {} nodes in {} (a rule that wraps its "
-                             "variables, or uses one twice, at each step without end?)",
-                             kMaxTermDepth, kMaxTermSize, where),
-                 chainNotes());
+    diags_.error(at, termGrowthMessage(where), chainNotes());
   }
   throw LimitError{};
 }
-
-std::string Reducer::goalText(const Term* g, size_t limit) const {
-  if (g->kind != TermKind::List) return toString(g, limit);
-  const std::string& h = g->head();
-  const std::optional<GoalForm> f = headForm(g);
-  if ((f == GoalForm::Ach || f == GoalForm::Maint) && g->size() == 3 && g->kids[2]->size() == 0)
-    return "(" + h + " " + toString(g->kids[1], limit) + ")";
-  if (f == GoalForm::And || f == GoalForm::Or || f == GoalForm::Not || f == GoalForm::Prio ||
-      f == GoalForm::PrioAnd) {
-    std::string s = "(" + h;
-    for (size_t i = 1; i < g->size() && s.size() <= limit; ++i) s += " " + goalText(g->kids[i], limit);
-    return s + ")";
-  }
-  return toString(g, limit);
-}
-
-namespace {
-
-std::string cut(std::string s) {
-  if (s.size() > 120) s = s.substr(0, 117) + "...";
-  return s;
-}
-
-}  // namespace
-
-std::string Reducer::shortText(const Term* g) const { return cut(goalText(g, 121)); }
-std::string Reducer::shortText(const Goal* g) const { return cut(gapps::goalText(g, 121)); }
 
 // ---- the goal forms ---------------------------------------------------------
 

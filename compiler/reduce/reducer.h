@@ -8,9 +8,11 @@
 //                memo of ground goals, goals that recur in their own reduction
 //   merge.cpp    `and`: conjunctive rules, the cross product, merging actions
 //   product.cpp  `and` of independent sides kept as a product, its domain, closing it
-//   finish.cpp   the end: resolve, lower to the DAG, drop false pairs, string tables
 //
-// and the data they share in rule_index.h, conditions.h and pairs.h. The
+// and the data they share in rule_index.h, conditions.h and pairs.h. The end,
+// the program lowered to the DAG and its string tables, is a component of its
+// own that the Reducer calls (Finisher, finish.h), and the text of goal terms
+// (messages, origins) is GoalTexts (goal_text.h). The
 // members marked inline are defined in the one file that calls them, on a path
 // taken per pair, so that the compiler inlines them there as it would a
 // function private to that file.
@@ -32,6 +34,8 @@
 #include "ir/goal.h"
 #include "ir/program.h"
 #include "reduce/conditions.h"
+#include "reduce/finish.h"
+#include "reduce/goal_text.h"
 #include "reduce/lower_rex.h"
 #include "reduce/pairs.h"
 #include "reduce/reduce.h"
@@ -39,9 +43,6 @@
 #include "support/arena.h"
 
 namespace gapps::reduction {
-
-// Thrown to stop the reduction once a limit is passed (reported first).
-struct LimitError {};
 
 // Goals nested in one derivation (eval() calls within eval() calls). A goal
 // term nests at most kMaxTermDepth (term.h), and each rule application adds a
@@ -81,24 +82,10 @@ private:
   }
   [[noreturn]] void growthError(Loc at, const char* what, const Term* goal);
   [[noreturn]] void nestedTooDeep(const Goal* g);
-  // A goal term (ach/maint, or a conjunctive rule's (and A B)) as the user wrote
-  // it: (ach P) for an ach with no Rex arguments; any other term as it prints.
-  // goalText(const Goal*) in goal.h is the same for goal trees.
-  // `limit`: the text may stop once it is longer (shortText), so that naming a
-  // deep goal costs O(limit), not O(size of the goal).
-  std::string goalText(const Term* g, size_t limit = SIZE_MAX) const;
-  // At most 120 bytes of a goal's text (or of any term's).
-  std::string shortText(const Term* g) const;
-  std::string shortText(const Goal* g) const;
-  // The goal form a term's head names, by the address of its interned name
-  // (O(forms) pointer compares, not string compares: an origin's text is made
-  // once per goal term of the program).
-  std::optional<GoalForm> headForm(const Term* g) const {
-    if (g->kind != TermKind::List || g->kids.empty() || g->kids[0]->kind != TermKind::Sym) return std::nullopt;
-    for (size_t i = 0; i < kGoalFormCount; ++i)
-      if (formNames_[i] == g->kids[0]->name) return static_cast<GoalForm>(i);
-    return std::nullopt;
-  }
+  // The text of goal terms (goal_text.h).
+  std::string goalText(const Term* g) const { return texts_.goalText(g); }
+  std::string shortText(const Term* g) const { return texts_.shortText(g); }
+  std::string shortText(const Goal* g) const { return texts_.shortText(g); }
   const Term* mk(std::vector<const Term*> kids, Loc loc) { return terms_.list(std::move(kids), loc); }
 
   // ---- the goal forms (reduce.cpp) ------------------------------------------
@@ -208,7 +195,16 @@ private:
   // (product.cpp, the comment there).
   struct Chain;
   struct ChainGroup;
+  struct ChainPrefix;
   Res evalChain(const Goal* g, Env env);
+  // The chain from conjunct *stop on as evalAnd takes it, into p.acc, until a
+  // conjunct is coupled with some groups and not others: *stop is that one (n:
+  // none). False if the program is empty.
+  bool chainPrefix(Chain& c, ChainPrefix& p, size_t* stop);
+  // From conjunct k on, each joins the groups it is coupled with (chainJoin);
+  // the groups are then the parts of one product where their order keeps
+  // every value, else the chain is conjoined in written order.
+  Res chainRegroup(Chain& c, const Goal* g, ChainPrefix& p, size_t k);
   // Conjunct k evaluated under the chain's environment, once: false if its program is empty.
   bool chainOwn(Chain& c, size_t k);
   // acc, the program of ms[0 .. from), conjoined with ms[from ..] one at a
@@ -240,57 +236,6 @@ private:
   RawPair closePair(RawPair p);
   RawPair closeProduct(const RawPair& it);
 
-  // ---- the end: resolve, lower, drop false pairs (finish.cpp) ----------------
-
-  NodeId lowerCond(const CondNode* c, Env env, bool real);
-  // Lowers the operands of the and-tree at c, left to right, onto opsStack_.
-  // Stops at the first error or false operand: returns false with *stop set to it.
-  bool collectAnd(const CondNode* c, Env env, bool real, NodeId* stop);
-  // One operand of an and-tree: an And is opened unless it is ground and already lowered.
-  bool pushOperand(const CondNode* k, Env env, bool real, NodeId* stop);
-  // The conjunction of the operands on opsStack_ above `at`, popped; `stop` if
-  // collecting them stopped.
-  NodeId popAnd(size_t at, bool ok, NodeId stop);
-  NodeId lowerCondUncached(const CondNode* c, Env env, bool real);
-  NodeId lowerTerm(const Term* t, Env env, bool isBool);
-  inline NodeId lowerAction(const Term* t, Env env, size_t field);
-  // The text of a pair's goal and its head (Origin::head), made once per goal term.
-  const std::pair<std::string, std::string>& originText(const Term* goal);
-  std::string goalHead(const Term* g) const;
-  // The program: the pairs of the top goal's sequence in order, each lowered.
-  void finish(const Seq& top);
-  // The conditions of the Wraps above the part of the sequence being finished,
-  // outermost first, and the lowerings of their longest prefix of ground leaves
-  // that lowered to neither false nor an error. Every pair below shares that
-  // prefix: a pair under k Wraps copies it (O(k) words) rather than making k
-  // calls.
-  struct WrapStack {
-    std::vector<const CondNode*> conds;
-    std::vector<NodeId> lowered;  // of conds[0 .. lowered.size())
-    void push(const CondNode* c) { conds.push_back(c); }
-    void pop() {
-      conds.pop_back();
-      if (lowered.size() > conds.size()) lowered.pop_back();
-    }
-  };
-  void finishSeq(const SeqNode& s, WrapStack& wraps);
-  // The lowered condition of p under the Wraps w1..wk: what lowerCond gives for
-  // the tree conj(w1, conj(w2, .. conj(wk, p.cond))) that materialize would
-  // build, in the same order of lowering, without building it: O(k + p's tree).
-  NodeId lowerUnder(WrapStack& w, const RawPair& p);
-  // One pair of the program, its condition c lowered: dropped if c is false or
-  // something in it could not be lowered (reported there).
-  void finishPair(const RawPair& p, NodeId c);
-  // A product of the program, its outer condition c lowered: each part a
-  // block of its own; dropped with its pairs if c is false or a part is empty.
-  void finishProduct(const RawPair& it, NodeId c);
-  bool buildMerges(Product& pd, const OriginRec* orig);
-  // The origin of a pair or product of the program: its goal's text and head.
-  Origin originOf(const RawPair& p);
-  // Each string field's table: its default first, then the strings its actions
-  // can take, in order of their first appearance in the source.
-  void buildStringTables();
-
   // ---- state ----------------------------------------------------------------
 
   struct Ctx {
@@ -309,6 +254,8 @@ private:
   ReduceOptions opts_;
   std::unique_ptr<Program> prog_;
   RexLowering lower_;
+  GoalTexts texts_;
+  Finisher finisher_;  // the end: the program lowered to the DAG (finish.h)
   Conditions conds_;
   RuleIndex rules_;
   ArrayArena<const Term*> actArena_;
@@ -318,7 +265,6 @@ private:
   const Term* eqSym_;
   const Term* andSym_;  // the head of a conjunctive rule's goal term
   const std::string* maintName_ = nullptr;
-  const std::string* formNames_[kGoalFormCount] = {};  // interned goalFormName of each form
   GoalArena goals_;  // the goals the reduction makes: rule bodies instantiated, negations, prio-and's
   Ctx ctx_{nullptr, Loc{}};
   std::vector<ChainEntry> chain_;
@@ -326,12 +272,7 @@ private:
   absl::flat_hash_set<const Term*, TermHash, TermEq> groundOnChain_;
   absl::flat_hash_map<const Term*, Res, TermHash, TermEq> memo_;  // small: eager; large: a sequence
   int evalNesting_ = 0;
-  absl::flat_hash_map<const Term*, std::pair<std::string, std::string>> originText_;  // goal -> (text, head)
-  absl::flat_hash_set<std::pair<const Term*, size_t>> fitWarned_;  // (value, field) warned of in lowerAction
-  std::vector<ValueType> fieldTypes_;  // each field's range, made once (lowerAction asks per pair and field)
-  std::vector<NodeId> opsStack_;  // collectAnd's operands, a stack of nested lowerings
   std::deque<ProductRec> products_;  // stable addresses; holds shared sequences, so not an ArrayArena
-  Block* block_ = nullptr;  // the block finish() is filling
   std::vector<MergeSeen> mergeSeen_ = std::vector<MergeSeen>(kMergeSeen);
 };
 
