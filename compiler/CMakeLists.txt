@@ -32,14 +32,14 @@ gapps_library(gapps_ir
   SOURCES ir/term.cpp ir/goal.cpp ir/module.cpp ir/ops.cpp ir/expr.cpp ir/program.cpp ir/flatten.cpp ir/eval.cpp
   PUBLIC gapps_support absl::flat_hash_map absl::flat_hash_set absl::hash absl::inlined_vector)
 gapps_library(gapps_frontend
-  SOURCES frontend/reader.cpp frontend/frontend.cpp frontend/declarations.cpp frontend/syntax.cpp
+  SOURCES frontend/reader.cpp frontend/frontend.cpp frontend/declarations.cpp frontend/syntax.cpp frontend/state.cpp
   PUBLIC gapps_ir)
 gapps_library(gapps_reduce
   SOURCES reduce/lower_rex.cpp reduce/rule_index.cpp reduce/conditions.cpp reduce/pairs.cpp reduce/reduce.cpp
           reduce/goals.cpp reduce/merge.cpp reduce/product.cpp reduce/goal_text.cpp reduce/finish.cpp
   PUBLIC gapps_ir)
 gapps_library(gapps_analysis
-  SOURCES analysis/smt.cpp analysis/check.cpp analysis/equivalent.cpp analysis/optimize.cpp
+  SOURCES analysis/smt.cpp analysis/outputs.cpp analysis/check.cpp analysis/reach.cpp analysis/equivalent.cpp analysis/optimize.cpp
   PUBLIC gapps_ir ${Z3_LIB})
 target_include_directories(gapps_analysis PUBLIC ${Z3_INCLUDE_DIR})
 gapps_library(gapps_verilog

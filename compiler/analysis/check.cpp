@@ -75,7 +75,8 @@ std::string pairList(const std::vector<size_t>& v) {
 size_t CheckResult::deadCount() const {
   size_t n = 0;
   for (const PairCheck& p : pairs)
-    n += p.status == PairStatus::Unsat || p.status == PairStatus::Shadowed || p.status == PairStatus::Dead;
+    n += p.status == PairStatus::Unsat || p.status == PairStatus::Shadowed || p.status == PairStatus::Dead ||
+         p.status == PairStatus::Unreached;
   return n;
 }
 
@@ -92,12 +93,90 @@ std::string solverVersion() {
 
 std::string formatInputs(const Program& p, const std::vector<i128>& in) {
   std::string s;
+  const size_t nIn = p.inputs().size();
   for (size_t i = 0; i < in.size(); ++i) {
-    const InputDecl& d = p.inputs()[i];
-    s += (i ? " " : "") + d.name + "=" + (d.type.kind == VType::Bool ? (in[i] ? "true" : "false") : toString(in[i]));
+    const bool state = i >= nIn;
+    const std::string& name = state ? p.states()[i - nIn].name : p.inputs()[i].name;
+    const VType k = state ? p.states()[i - nIn].type.kind : p.inputs()[i].type.kind;
+    s += (i ? " " : "") + name + "=" + (k == VType::Bool ? (in[i] ? "true" : "false") : toString(in[i]));
   }
   return s;
 }
+
+namespace {
+
+// "name=value ..." of a program's states.
+std::string formatStates(const Program& p, const std::vector<i128>& st) {
+  std::string s;
+  for (size_t i = 0; i < st.size(); ++i)
+    s += (i ? " " : "") + p.states()[i].name + "=" +
+         (p.states()[i].type.kind == VType::Bool ? (st[i] ? "true" : "false") : toString(st[i]));
+  return s;
+}
+
+// The verdict over any state, for the line beside the reachable one.
+std::string anyStateText(const Program& p, const ReachCheck& rc) {
+  switch (rc.anyState) {
+    case Verdict::Holds: return "complete";
+    case Verdict::Fails: return "incomplete: no condition holds for " + formatInputs(p, rc.anyStateCounterexample);
+    case Verdict::Unknown: break;
+  }
+  return "unknown (the solver ran out of time)";
+}
+
+// Completeness over every input (and state, --any-state).
+std::string completeness(const Program& p, const std::string& top, const CheckResult& r) {
+  switch (r.complete) {
+    case Verdict::Holds:
+      return fmt::format("{}: note: complete: some condition holds for every input, so 'error' is never 1\n", top);
+    case Verdict::Fails:
+      return fmt::format(
+          "{}: warning: incomplete: the program does not strongly satisfy its goal; no condition holds for\n"
+          "    {}\n"
+          "  and 'error' is 1 there (the evaluator agrees)\n",
+          top, formatInputs(p, r.counterexample));
+    case Verdict::Unknown: break;
+  }
+  return fmt::format("{}: warning: completeness unknown: the solver ran out of time\n", top);
+}
+
+// Completeness over the steps reachable from reset (ReachCheck), then the
+// answer over any state beside it.
+std::string reachCompleteness(const Program& p, const std::string& top, const CheckResult& r) {
+  const ReachCheck& rc = r.reach;
+  std::string out;
+  switch (r.complete) {
+    case Verdict::Holds:
+      out += fmt::format("{}: note: complete over the reachable states: 'error' is never 1 in a step reachable from "
+                         "reset (k-induction closed at k={})\n",
+                         top, rc.provedAt);
+      break;
+    case Verdict::Fails: {
+      const size_t last = rc.inputs.size() - 1;
+      out += fmt::format("{}: warning: incomplete: 'error' is 1 at step {} from reset of this input sequence (the "
+                         "evaluator agrees):\n",
+                         top, last);
+      for (size_t t = 0; t <= last; ++t)
+        out += fmt::format("    step {}: {}; state {}{}\n", t, formatInputs(p, rc.inputs[t]), formatStates(p, rc.states[t]),
+                           t == last ? "  -> error=1" : "");
+      break;
+    }
+    case Verdict::Unknown:
+      out += rc.outOfTime
+                 ? fmt::format("{}: warning: completeness over the reachable states unknown: the solver ran out of "
+                               "time\n",
+                               top)
+                 : fmt::format("{}: warning: completeness over the reachable states unknown: no sequence of up to {} "
+                               "steps from reset gives 'error' = 1, and the induction did not close up to k={} "
+                               "(--depth {})\n",
+                               top, rc.depth + 1, rc.depth, rc.depth);
+      break;
+  }
+  out += fmt::format("{}: note: over any state (--any-state): {}\n", top, anyStateText(p, rc));
+  return out;
+}
+
+}  // namespace
 
 namespace {
 
@@ -297,6 +376,7 @@ CheckResult checkProgram(const Program& p, const CheckOptions& o) {
   CheckResult r;
   r.pairs.resize(p.pairs.size());
   Checker(p, o, r).run();
+  if (p.hasState() && !o.anyState) checkReachable(p, o, r);
 
   std::set<std::pair<Loc, std::string>> seen;
   for (const EmptyGoal& e : p.emptyGoals)
@@ -317,24 +397,16 @@ std::string formatCheck(const Program& p, const SourceManager& sm, const CheckRe
     tree = fmt::format(" in {} product{} ({} flat pairs)", p.products.size(), p.products.size() == 1 ? "" : "s",
                        flat == UINT64_MAX ? std::string("over 2^64") : std::to_string(flat));
   }
-  out += fmt::format("{}: checking '{}': {} pair{}{} over {} input{} ({})\n", p.module->mainFile, p.module->name,
+  std::string states;
+  if (p.hasState())
+    states = fmt::format(" and {} state{}{}", p.states().size(), p.states().size() == 1 ? "" : "s",
+                         r.reach.done ? fmt::format(", over the steps reachable from reset (k-induction to k={})",
+                                                    r.reach.depth)
+                                      : std::string(" as free inputs (--any-state)"));
+  out += fmt::format("{}: checking '{}': {} pair{}{} over {} input{}{} ({})\n", p.module->mainFile, p.module->name,
                      p.pairs.size(), p.pairs.size() == 1 ? "" : "s", tree, p.inputs().size(),
-                     p.inputs().size() == 1 ? "" : "s", solverVersion());
-  switch (r.complete) {
-    case Verdict::Holds:
-      out += fmt::format("{}: note: complete: some condition holds for every input, so 'error' is never 1\n", top);
-      break;
-    case Verdict::Fails:
-      out += fmt::format(
-          "{}: warning: incomplete: the program does not strongly satisfy its goal; no condition holds for\n"
-          "    {}\n"
-          "  and 'error' is 1 there (the evaluator agrees)\n",
-          top, formatInputs(p, r.counterexample));
-      break;
-    case Verdict::Unknown:
-      out += fmt::format("{}: warning: completeness unknown: the solver ran out of time\n", top);
-      break;
-  }
+                     p.inputs().size() == 1 ? "" : "s", states, solverVersion());
+  out += r.reach.done ? reachCompleteness(p, top, r) : completeness(p, top, r);
   auto pairLine = [&](size_t k) {
     const Pair& pr = p.pairs[k];
     std::string s = fmt::format("[{}] {} ->", k, shorten(p.dag.print(pr.cond, names)));
@@ -388,6 +460,15 @@ std::string formatCheck(const Program& p, const SourceManager& sm, const CheckRe
                  "too\n  {}\n",
                  at, k, where, coverWhat, covers, pairLine(k)) +
              origin(k);
+    else if (pc.status == PairStatus::Unreached)
+      out += fmt::format("{}: warning: pair [{}] can never be chosen in a step reachable from reset (a state no "
+                         "input sequence reaches chooses it; k-induction closed at k={})\n  {}\n",
+                         at, k, r.reach.unreachedAt[k], pairLine(k)) +
+             origin(k);
+    else if (pc.status == PairStatus::Unknown && r.reach.done && !r.reach.outOfTime)
+      out += fmt::format("{}: warning: pair [{}]: unknown whether a step reachable from reset chooses it: none of up "
+                         "to {} steps does, and the induction did not close up to k={} (so it is not called dead)\n",
+                         at, k, r.reach.depth + 1, r.reach.depth);
     else if (pc.status == PairStatus::Unknown)
       out +=
           fmt::format("{}: warning: pair [{}]: unknown whether it can be chosen (the solver ran out of time)\n", at, k);

@@ -23,6 +23,13 @@
 //   dead          so a pair is dead when that is unsatisfiable; its shadowers
 //                 are earlier items of its own block (pairs or products). A
 //                 flat program is one block with R true: the rules above.
+// A program with state (LANGUAGE.md, "State") is decided over the steps
+// reachable from reset instead (reach.cpp): completeness is `error` = 0 in
+// every step of every input sequence from reset, by k-induction (the base
+// case from reset, the step with the simple-path constraint, k = 0 ..
+// --depth); a pair is dead where no reachable step chooses it. The answer
+// over any state (the analysis above, the states free inputs) is given
+// beside it, and is the answer with --any-state.
 // Every query has a time budget; one that runs out is "unknown", never a hang.
 // The solver's answers are checked where they can be: each model (counterexample
 // or witness) is run through the reference evaluator, and a disagreement is
@@ -41,6 +48,10 @@ namespace gapps {
 
 struct CheckOptions {
   unsigned timeoutMs = 10000;  // per solver query; 0: no limit
+  // A program with state: the largest k of the k-induction (--depth), and
+  // --any-state: decide over any state (states as free inputs) instead.
+  int depth = 20;
+  bool anyState = false;
 };
 
 enum class Verdict { Holds, Fails, Unknown };
@@ -50,7 +61,8 @@ enum class PairStatus {
   Unsat,     // its condition is never true
   Shadowed,  // whenever it is true, an earlier pair is true
   Dead,      // one of the two, not analysed further (many dead pairs: see check.cpp, kExplain)
-  Unknown,   // the budget ran out
+  Unknown,   // the budget ran out (with state: or neither reached nor proven unreached within --depth)
+  Unreached, // with state: some state chooses it, no step reachable from reset does (ReachCheck)
 };
 
 struct PairCheck {
@@ -63,9 +75,27 @@ struct PairCheck {
   int product = -1;           // the innermost product it is in a part of; -1: the top block
 };
 
+// A program with state, decided over the steps reachable from reset (reach.cpp).
+struct ReachCheck {
+  bool done = false;  // the program has state and --any-state was not given
+  int depth = 0;      // the largest k searched
+  int provedAt = -1;  // complete Holds: the k at which the induction step closed
+  // complete Fails: the steps from reset to the first with `error` = 1, each
+  // step's inputs and its state (replayed through the evaluator).
+  std::vector<std::vector<i128>> inputs, states;
+  // The answer over any state (the states free inputs), given beside.
+  Verdict anyState = Verdict::Unknown;
+  std::vector<i128> anyStateCounterexample;  // its inputs, then its states
+  std::vector<int> unreachedAt;  // per pair: Unreached, the k that closed; else -1
+  std::vector<int> witnessSteps;  // per pair: the steps from reset of a witness that chooses it; 0 none
+  bool outOfTime = false;         // a base-case query ran out of its budget: no induction rested on it
+  int queries = 0;
+};
+
 struct CheckResult {
   Verdict complete = Verdict::Unknown;  // Holds: `error` is never 1
-  std::vector<i128> counterexample;     // Fails: no condition holds for these inputs
+  std::vector<i128> counterexample;     // Fails: no condition holds for these inputs (and states, if free)
+  ReachCheck reach;
   std::vector<PairCheck> pairs;
   std::vector<EmptyGoal> emptyGoals;        // deduplicated, in source order
   std::vector<std::string> internalErrors;  // the evaluator contradicted the solver: a bug in gapps
@@ -84,12 +114,19 @@ CheckResult checkProgram(const Program& p, const CheckOptions& o);
 // finding (with `note:` lines), then a summary line.
 std::string formatCheck(const Program& p, const SourceManager& sm, const CheckResult& r);
 
-// "name=value name=value ..." for an input vector.
+// "name=value name=value ..." for an input vector (its inputs, then any states).
 std::string formatInputs(const Program& p, const std::vector<i128>& in);
+
+// Over the steps reachable from reset (reach.cpp): r holds the answer over any
+// state (checkProgram's); this sets r.complete, the pairs some state chooses
+// and no reachable step does, and r.reach. Cost: O(depth) unrolled frames of
+// the core in two solvers, a query per depth and property (error, each
+// pair), plus one per witness found.
+void checkReachable(const Program& p, const CheckOptions& o, CheckResult& r);
 
 // Formal equivalence of two programs over the same module (same inputs and
 // fields): for every input vector, the same stored field values and the same
-// `error`. Fails comes with a distinguishing input vector. Each program is
+// `error` (and with state, for every state, the same next states). Fails comes with a distinguishing input vector. Each program is
 // encoded on its tree (equivalent.cpp): a block's outputs an ite over its
 // items, a product's field the first part's (in order) whose chosen pair sets
 // it, else the default; `error` ¬dom(top). So a factored program can be proved

@@ -223,6 +223,7 @@ Program optimizeProgram(const Program& p, const CheckOptions& o, OptimizeReport*
   q.dag = p.dag;  // new conditions are appended; existing node ids stay valid
   q.emptyGoals = p.emptyGoals;
   q.stringTables = p.stringTables;
+  q.next = p.next;  // over the action as stored, which -O keeps for every input and state
   Optimizer(p, q, o, r).run();
   r.condNodesBefore = conditionNodeCount(p);
   r.condNodesAfter = conditionNodeCount(q);

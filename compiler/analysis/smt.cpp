@@ -15,14 +15,17 @@ z3::expr resizeBv(const z3::expr& e, int from, int to) {
   return e;
 }
 
-std::vector<z3::expr> makeInputVars(z3::context& ctx, const Module& m) {
+std::vector<z3::expr> makeInputVars(z3::context& ctx, const Module& m, const std::string& suffix) {
   std::vector<z3::expr> v;
-  for (const InputDecl& in : m.inputs) {
-    if (in.type.kind == VType::Bool)
-      v.push_back(ctx.bool_const(in.name.c_str()));
+  auto add = [&](const std::string& name, const TypeSpec& t) {
+    const std::string n = name + suffix;
+    if (t.kind == VType::Bool)
+      v.push_back(ctx.bool_const(n.c_str()));
     else
-      v.push_back(ctx.bv_const(in.name.c_str(), static_cast<unsigned>(in.type.width)));
-  }
+      v.push_back(ctx.bv_const(n.c_str(), static_cast<unsigned>(t.width)));
+  };
+  for (const InputDecl& in : m.inputs) add(in.name, in.type);
+  for (const StateDecl& s : m.states) add(s.name, s.type);
   return v;
 }
 
@@ -86,13 +89,16 @@ z3::expr SmtEncoder::encode(NodeId id) {
   auto out = [&](const z3::expr& e, int from) { return resizeBv(e, from, r); };
 
   switch (n.op) {
-    case Op::Chosen: break;  // bound, never encoded (below)
+    case Op::Chosen:
+    case Op::Field: break;  // bound, never encoded (below)
     case Op::Const:
       if (t.kind == VType::Bool) return ctx_.bool_val(n.value != 0);
       if (t.kind == VType::Str) return bvConst(n.value, kStrWidth);
       return bvConst(n.value, r);
-    case Op::Input: {
-      const z3::expr& v = inputs_.at(static_cast<size_t>(n.value));
+    case Op::Input:
+    case Op::State: {
+      // A state's variable follows the inputs' (makeInputVars).
+      const z3::expr& v = inputs_.at(static_cast<size_t>(n.op == Op::State ? dag_.inputCount() + n.value : n.value));
       if (t.kind == VType::Bool) return v;
       int w = static_cast<int>(v.get_sort().bv_size());
       return t.isSigned ? resizeBv(v, w, r) : z3::zext(v, static_cast<unsigned>(r - w));
@@ -174,6 +180,7 @@ z3::expr SmtEncoder::encode(NodeId id) {
     }
   }
   if (n.op == Op::Chosen) throw std::logic_error("SmtEncoder: a merger unit's leaf encoded before it was bound");
+  if (n.op == Op::Field) throw std::logic_error("SmtEncoder: a field's leaf encoded before it was bound");
   throw std::logic_error("SmtEncoder: unknown operation");
 }
 
@@ -222,9 +229,10 @@ i128 SmtEncoder::inputValue(const z3::model& m, size_t i) const {
   if (!e.is_numeral(s)) throw std::logic_error("SmtEncoder: the model gives no value to an input");
   i128 u = *parseDecimal(s);
   int w = static_cast<int>(e.get_sort().bv_size());
-  // Inputs are the DAG's first nodes, in declaration order (expr.h).
+  // Inputs are the DAG's first nodes, in declaration order, then the states (expr.h).
   const Node& in = dag_.node(static_cast<NodeId>(i));
-  if (in.op != Op::Input || in.value != static_cast<i128>(i))
+  const size_t nIn = static_cast<size_t>(dag_.inputCount());
+  if (in.op != (i < nIn ? Op::Input : Op::State) || in.value != static_cast<i128>(i < nIn ? i : i - nIn))
     throw std::logic_error("SmtEncoder: input nodes out of order");
   return wrapTo(u, w, in.type.isSigned);
 }

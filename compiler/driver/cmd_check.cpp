@@ -1,6 +1,8 @@
 // `gapps check FILE`: completeness, dead pairs and empty goals, proved by Z3
-// (compiler/check.h); with -O, also what the optimisation removes, and a formal
-// proof that the optimised program behaves the same.
+// (analysis/check.h); for a program with state over the steps reachable from
+// reset, by k-induction (--depth, --any-state); with -O, also what the
+// optimisation removes, and a formal proof that the optimised program behaves
+// the same.
 #include <iostream>
 
 #include "analysis/check.h"
@@ -15,6 +17,8 @@ struct CheckCmdOptions {
   CommonOptions common;
   unsigned timeoutMs = 10000;
   bool optimize = false;
+  int depth = 20;
+  bool anyState = false;
 };
 
 }  // namespace
@@ -33,6 +37,13 @@ void registerCheck(CLI::App& app, int& exitCode) {
       ->check(CLI::Range(0u, 86400000u));
   sub->add_flag("-O,--optimize", o->optimize,
                 "also report the pairs and conjuncts -O drops, and prove the optimised program equivalent");
+  sub->add_option("--depth", o->depth,
+                  "a program with state: the largest k of the k-induction over the steps reachable from reset "
+                  "(default 20)")
+      ->check(CLI::Range(0, 1000));
+  sub->add_flag("--any-state", o->anyState,
+                "a program with state: decide over any state (the states as free inputs), not only the reachable "
+                "ones");
   sub->callback([o, &exitCode] {
     // The compile itself is not strict: a goal no rule matches is a finding
     // to report here, not a reason to stop.
@@ -40,6 +51,8 @@ void registerCheck(CLI::App& app, int& exitCode) {
     co.strict = false;
     CheckOptions opts;
     opts.timeoutMs = o->timeoutMs;
+    opts.depth = o->depth;
+    opts.anyState = o->anyState;
     CompiledProgram c = compileOrReport(co, o->optimize, opts);
     if (!c.ok()) {
       exitCode = 1;
@@ -54,7 +67,9 @@ void registerCheck(CLI::App& app, int& exitCode) {
       std::cout << formatOptimizeReport(p, c.optimizeReport);
       EquivResult eq = checkEquivalent(p, c.design(), opts);
       if (eq.equal == Verdict::Holds) {
-        std::cout << "-O: the optimised program is equivalent (proved for every input)\n";
+        std::cout << (p.hasState() ? "-O: the optimised program is equivalent (proved for every input and state, "
+                                     "the next states too)\n"
+                                   : "-O: the optimised program is equivalent (proved for every input)\n");
       } else if (eq.equal == Verdict::Unknown) {
         std::cout << "-O: equivalence of the optimised program unknown: the solver ran out of time\n";
         found = true;

@@ -1,5 +1,8 @@
 // `gapps eval FILE NAME=VALUE ...` and `gapps eval FILE --csv IN.csv`: the
-// reference evaluator on one or many input vectors.
+// reference evaluator on one or many input vectors. A program with state:
+// NAME may name a state too (an unnamed state is its :init), and the states'
+// next values follow `error=`; a CSV's rows are successive steps from reset,
+// each row's state printed after `error` (STATE.md, "One step").
 #include <fmt/format.h>
 
 #include <fstream>
@@ -52,6 +55,7 @@ std::vector<std::string> splitCsv(const std::string& line) {
 
 int runOne(const Program& p, const EvalOptions& o) {
   std::vector<i128> in(p.inputs().size(), 0);
+  for (const StateDecl& s : p.states()) in.push_back(s.init);  // the evaluator's vector: inputs, then states
   bool bad = false;
   for (const std::string& a : o.assigns) {
     size_t eq = a.find('=');
@@ -62,12 +66,17 @@ int runOne(const Program& p, const EvalOptions& o) {
     }
     std::string name = a.substr(0, eq);
     int i = p.module->inputIndex(name);
-    if (i < 0) {
-      std::cerr << fmt::format("gapps eval: '{}' is not an input of '{}'\n", name, p.module->name);
+    const int s = p.module->stateIndex(name);
+    if (i < 0 && s < 0) {
+      std::cerr << fmt::format("gapps eval: '{}' is not an input{} of '{}'\n", name, p.hasState() ? " or a state" : "",
+                               p.module->name);
       bad = true;
       continue;
     }
-    std::string err = parseInputValue(p.inputs()[static_cast<size_t>(i)], a.substr(eq + 1), &in[static_cast<size_t>(i)]);
+    std::string err =
+        i >= 0 ? parseInputValue(p.inputs()[static_cast<size_t>(i)], a.substr(eq + 1), &in[static_cast<size_t>(i)])
+               : parseStateValue(p.states()[static_cast<size_t>(s)], a.substr(eq + 1),
+                                 &in[p.inputs().size() + static_cast<size_t>(s)]);
     if (!err.empty()) {
       std::cerr << "gapps eval: " << err << "\n";
       bad = true;
@@ -86,6 +95,8 @@ int runOne(const Program& p, const EvalOptions& o) {
     std::cout << "chosen=" << (chosen.empty() ? "-" : chosen) << "\n";
   }
   std::cout << "error=" << (r.error ? "true" : "false") << "\n";
+  for (size_t s = 0; s < p.states().size(); ++s)
+    std::cout << "next." << p.states()[s].name << "=" << ev.formatState(s, r.next[s]) << "\n";
   return 0;
 }
 
@@ -104,6 +115,12 @@ int runCsv(const Program& p, const std::string& path) {
   std::vector<int> col;
   for (size_t c = 0; c < header.size(); ++c) {
     int i = p.module->inputIndex(header[c]);
+    if (i < 0 && p.module->stateIndex(header[c]) >= 0) {
+      std::cerr << fmt::format("{}:1:{}: error: '{}' is a state of '{}': the rows are the inputs of successive steps "
+                               "from reset, and each step's state comes from the steps before it\n",
+                               path, c + 1, header[c], p.module->name);
+      return 1;
+    }
     if (i < 0) {
       std::cerr << fmt::format("{}:1:{}: error: '{}' is not an input of '{}'\n", path, c + 1, header[c], p.module->name);
       return 1;
@@ -135,11 +152,19 @@ int runCsv(const Program& p, const std::string& path) {
   Evaluator ev(p);
   std::string out;
   for (const auto& fd : p.fields()) out += fd.name + ",";
-  out += "pair,error\n";
+  out += "pair,error";
+  for (const StateDecl& s : p.states()) out += "," + s.name;
+  out += "\n";
+  // Row k is step k from reset: its state is the one the steps before it left.
+  std::vector<i128> state = ev.initialState();
+  EvalResult r;
   for (const auto& in : rows) {
-    EvalResult r = ev.run(in);
+    const std::vector<i128> during = state;
+    ev.step(in, state, r);
     for (size_t fi = 0; fi < p.fields().size(); ++fi) out += ev.format(fi, r.fields[fi]) + ",";
-    out += pairField(r) + "," + (r.error ? "true" : "false") + "\n";
+    out += pairField(r) + "," + (r.error ? "true" : "false");
+    for (size_t s = 0; s < during.size(); ++s) out += "," + ev.formatState(s, during[s]);
+    out += "\n";
   }
   std::cout << out;
   return 0;
@@ -152,8 +177,11 @@ void registerEval(CLI::App& app, int& exitCode) {
   auto o = std::make_shared<EvalOptions>();
   CLI::App* sub = app.add_subcommand("eval", "run the reference evaluator on input vectors");
   addCommonOptions(sub, o->common);
-  sub->add_option("ASSIGN", o->assigns, "input values as NAME=VALUE (inputs not named are 0 or false)");
-  sub->add_option("--csv", o->csv, "a CSV file: a header of input names, then one vector a line");
+  sub->add_option("ASSIGN", o->assigns,
+                  "input and state values as NAME=VALUE (inputs not named are 0 or false, states their :init)");
+  sub->add_option("--csv", o->csv,
+                  "a CSV file: a header of input names, then one vector a line (with state: successive steps from "
+                  "reset)");
   sub->callback([o, &exitCode] {
     if (!o->csv.empty() && !o->assigns.empty()) {
       std::cerr << "gapps eval: give NAME=VALUE assignments or --csv, not both\n";

@@ -227,7 +227,11 @@ void FrontEnd::defrex(const SExpr* f) {
       d.isParam.push_back(false);
     }
   }
+  rexCtx_ = RexContext::Defrex;
+  rexDef_ = &d;
   d.body = rex(body, scope);
+  rexCtx_ = RexContext::Goal;
+  rexDef_ = nullptr;
   d.nvars = scope.next;
   mod_.rexdefs[d.name].push_back(std::move(d));
 }

@@ -1,11 +1,12 @@
 // The front end: s-expressions of a file (and its includes) to a checked Module.
 //
 //   file  --reader-->  forms  --includes expanded-->  forms
-//   pass 1: module, declare-inputs, declare-action-vector, defconst, and the names
-//           of defrex functions (so that any form may use any of them)
-//   pass 2: defrex, defgoalr, defmergeability, defmerge, top-goal; every goal and
-//           Rex form is checked for shape (arity, known names) and converted to a
-//           template Term (module.h)
+//   pass 1: module, declare-inputs, declare-action-vector, defconst, the names
+//           of defrex functions (so that any form may use any of them), then
+//           declare-state (once every constant its :init may name is known)
+//   pass 2: defrex, defgoalr, defmergeability, defmerge, top-goal, defnext; every
+//           goal and Rex form is checked for shape (arity, known names) and
+//           converted to a template Term (module.h); then every state has its defnext
 // Goals are normalized on the way: `(do FIELD x)` names its field by index, ARGS
 // is always a bracketed list, and n-ary `and` folds left. Every error is located
 // and the passes go on after one, so that independent errors are all reported.
@@ -34,6 +35,7 @@ Module FrontEnd::run(int mainFile, const std::string& path) {
   expand(mainFile, forms, stack);
   pass1(forms);
   pass2(forms);
+  checkDefnexts();
   if (!sawTopGoal_) diags_.error(Loc{mainFile, 1, 1, 0}, "the program has no 'top-goal'");
   return std::move(mod_);
 }
@@ -127,8 +129,13 @@ void FrontEnd::pass1(const std::vector<const SExpr*>& forms) {
     } else if (h == "defrex") {
       if (f->size() >= 2 && f->kids[1]->isList() && f->kids[1]->size() >= 1 && f->kids[1]->kids[0]->isSym())
         rexNames_.insert(f->kids[1]->kids[0]->text);
+    } else if (h == "declare-state") {
+      stateForms_.push_back(f);
+    } else if (h == "defnext") {
+      hasDefnext_ = true;
     }
   }
+  for (const SExpr* f : stateForms_) declareState(f);
   mod_.mergeability.resize(mod_.fields.size());
   mod_.merge.resize(mod_.fields.size());
 }
@@ -137,7 +144,9 @@ void FrontEnd::pass2(const std::vector<const SExpr*>& forms) {
   for (const SExpr* f : forms) {
     if (diags_.tooMany()) throw FatalError{};
     const std::string& h = f->head();
-    if (h == "module" || h == "declare-inputs" || h == "declare-action-vector" || h == "defconst") continue;
+    if (h == "module" || h == "declare-inputs" || h == "declare-action-vector" || h == "defconst" ||
+        h == "declare-state")
+      continue;
     if (h == "defrex")
       defrex(f);
     else if (h == "defgoalr")
@@ -146,10 +155,12 @@ void FrontEnd::pass2(const std::vector<const SExpr*>& forms) {
       defmergeFn(f, h == "defmerge");
     else if (h == "top-goal")
       topGoal(f);
+    else if (h == "defnext")
+      defnext(f);
     else if (f->isList())
       diags_.error(f->loc, fmt::format("unknown top-level form '{}': expected module, declare-inputs, "
-                                       "declare-action-vector, defconst, defrex, defgoalr, "
-                                       "defmergeability, defmerge, top-goal or include",
+                                       "declare-action-vector, declare-state, defconst, defrex, defgoalr, "
+                                       "defmergeability, defmerge, defnext, top-goal or include",
                                        h.empty() ? toString(f) : h));
     else
       diags_.error(f->loc, fmt::format("unexpected '{}' at top level: every top-level form is a list", toString(f)));

@@ -3,6 +3,7 @@
 //
 //   frontend.cpp      files, includes and the two passes over the forms
 //   declarations.cpp  module, inputs, fields, constants, defrex, defgoalr, merges, top-goal
+//   state.cpp         declare-state and defnext (LANGUAGE.md, "State")
 //   syntax.cpp        the syntax of patterns, Rex expressions and goals, to template terms
 //                     and goal trees (ir/goal.h)
 #pragma once
@@ -64,6 +65,15 @@ private:
   void defmergeFn(const SExpr* f, bool isMerge);
   void topGoal(const SExpr* f);
 
+  // ---- state (state.cpp) -------------------------------------------------------
+  void declareState(const SExpr* f);
+  bool parseInit(const SExpr* v, StateDecl& sd);
+  // A state's name against every other kind of name (after pass 1).
+  bool stateNameFree(const SExpr* name);
+  void defnext(const SExpr* f);
+  // Every state has its defnext (after pass 2).
+  void checkDefnexts();
+
   // ---- syntax of patterns, Rex and goals (syntax.cpp) ------------------------
   int fieldRef(const SExpr* e);
   const Term* normalizePattern(const Term* p);
@@ -75,6 +85,11 @@ private:
   // (its value); nullptr for any other symbol.
   const Term* boundSymbol(const SExpr* e, Scope& scope);
   std::string scopeList(const Scope& s);
+  // An action field's name read in a Rex expression: a symbol where the
+  // context may read fields (a defnext, or a defrex body of a program with
+  // state, checked where it is called), else the error that fields are
+  // outputs; nullptr if `e` names no field.
+  const Term* fieldSymbol(const SExpr* e);
   const Goal* goal(const SExpr* e, Scope& scope);
 
   SourceManager& sm_;
@@ -90,6 +105,15 @@ private:
   std::set<std::string> rexNames_;
   std::set<std::string> included_;
   bool sawTopGoal_ = false;
+  // Where the Rex expression being read stands: what it may read (fields in
+  // a defnext; ?variables not there) and what a defrex body records.
+  enum class RexContext { Goal, Defrex, Defnext };
+  RexContext rexCtx_ = RexContext::Goal;
+  RexDef* rexDef_ = nullptr;  // the defrex whose body is being read
+  std::vector<const SExpr*> stateForms_;  // pass 1: read once every constant is known
+  bool hasDefnext_ = false;                // pass 1: some defnext form (field reads in defrex bodies allowed)
+  std::map<std::string, Loc> defnextSeen_;  // state -> its defnext
+  std::set<std::string> refusedStates_;     // declared with an error: their defnext is not one more
 };
 
 }  // namespace gapps::front

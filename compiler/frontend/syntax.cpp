@@ -26,6 +26,14 @@ int FrontEnd::fieldRef(const SExpr* e) {
   if (e->isSym()) {
     int i = mod_.fieldIndex(e->text);
     if (i >= 0) return i;
+    if (int si = mod_.stateIndex(e->text); si >= 0) {
+      diags_.error(e->loc,
+                   fmt::format("'{}' is a state, not an action field: a state takes its next value from its "
+                               "'defnext' alone",
+                               e->text),
+                   {{mod_.states[static_cast<size_t>(si)].loc, "the state is declared here"}});
+      return -1;
+    }
     std::string names;
     for (const auto& fd : mod_.fields) names += (names.empty() ? "'" : ", '") + fd.name + "'";
     diags_.error(e->loc, fmt::format("unknown action field '{}' (fields: {})", e->text, names.empty() ? "none" : names));
@@ -69,9 +77,35 @@ const Term* FrontEnd::pattern(const SExpr* e, Scope& scope) {
 
 const Term* FrontEnd::boundSymbol(const SExpr* e, Scope& scope) {
   const std::string& n = e->text;
-  if (n[0] == '?') return terms_.var(scope.var(n), terms_.intern(n), e->loc);
+  if (n[0] == '?') {
+    if (rexCtx_ == RexContext::Defnext) {
+      diags_.error(e->loc, fmt::format("compile-time variable '{}' in a 'defnext': a next value is one run-time "
+                                       "expression, and nothing binds a variable there",
+                                       n));
+      return terms_.integer(0, e->loc);
+    }
+    return terms_.var(scope.var(n), terms_.intern(n), e->loc);
+  }
   if (auto it = scope.params.find(n); it != scope.params.end()) return terms_.var(it->second, terms_.intern(n), e->loc);
   if (auto it = consts_.find(n); it != consts_.end()) {
+    if (int fi = mod_.fieldIndex(n); fi >= 0) {
+      // In a defnext a field's name reads the field: a constant of that name
+      // too is ambiguous there (LANGUAGE.md), where everywhere else the
+      // constant is meant (fields are no values outside a defnext).
+      if (rexCtx_ == RexContext::Defnext) {
+        diags_.error(e->loc,
+                     fmt::format("'{}' is both an action field and a constant: a 'defnext' reads fields by name, "
+                                 "so rename one of them",
+                                 n),
+                     {{mod_.fields[static_cast<size_t>(fi)].loc, "the field is declared here"},
+                      {it->second.loc, "the constant is defined here"}});
+        return terms_.integer(0, e->loc);
+      }
+      if (rexCtx_ == RexContext::Defrex && rexDef_ && !rexDef_->fieldConstClash.valid()) {
+        rexDef_->fieldConstClash = e->loc;
+        rexDef_->fieldConstName = n;
+      }
+    }
     const Term* v = it->second.value;
     return v->kind == TermKind::Int ? terms_.integer(v->ival, e->loc) : terms_.sym(*v->name, e->loc);
   }
@@ -88,7 +122,14 @@ const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
     case SExprKind::Symbol: {
       const std::string& n = e->text;
       if (const Term* b = boundSymbol(e, scope)) return b;
-      if (n == "true" || n == "false" || mod_.inputIndex(n) >= 0) return terms_.sym(n, e->loc);
+      if (n == "true" || n == "false" || mod_.inputIndex(n) >= 0 || mod_.stateIndex(n) >= 0)
+        return terms_.sym(n, e->loc);
+      if (const Term* f = fieldSymbol(e)) return f;
+      if (n == "error" && rexCtx_ == RexContext::Defnext) {
+        diags_.error(e->loc, "'error' cannot be read in a 'defnext': it is an output of the circuit, and a "
+                             "defnext reads the inputs, the states and the action fields");
+        return terms_.integer(0, e->loc);
+      }
       if (rexNames_.count(n))
         diags_.error(e->loc, fmt::format("'{}' is a function: call it as ({} ...)", n, n));
       else
@@ -147,6 +188,17 @@ const Term* FrontEnd::callArg(const SExpr* e, Scope& scope) {
     return terms_.list(std::move(kids), e->loc, e->square);
   }
   return rex(e, scope);
+}
+
+const Term* FrontEnd::fieldSymbol(const SExpr* e) {
+  const int fi = mod_.fieldIndex(e->text);
+  if (fi < 0) return nullptr;
+  if (rexCtx_ == RexContext::Defnext || (rexCtx_ == RexContext::Defrex && hasDefnext_))
+    return terms_.sym(e->text, e->loc);
+  const FieldDecl& f = mod_.fields[static_cast<size_t>(fi)];
+  const FieldReadError m = fieldReadError(f);
+  diags_.error(e->loc, m.message, {{f.loc, m.note}});
+  return terms_.integer(0, e->loc);
 }
 
 std::string FrontEnd::scopeList(const Scope& s) {

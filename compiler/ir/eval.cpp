@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace gapps {
 
@@ -51,7 +52,9 @@ Evaluator::Step Evaluator::compile(Op op, i128 k, const ValueType& type, const s
     case Op::Mux: s.kind = Kind::Mux; return s;
     case Op::BitNot:
     case Op::Const:
-    case Op::Chosen: break;
+    case Op::Chosen:
+    case Op::State:  // compiled as an Input (the constructor gives its place in the vector)
+    case Op::Field: break;  // written by runNext, never computed
   }
   s.kind = Kind::Apply;
   s.a = static_cast<uint32_t>(slow.size());
@@ -146,6 +149,7 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
     for (NodeId a : pr.action)
       if (a != kNoNode) need[static_cast<size_t>(a)] = 1;
   }
+  for (NodeId n : p.next) need[static_cast<size_t>(n)] = 1;
   for (const Product& pd : p.products) {
     need[static_cast<size_t>(pd.cond)] = 1;
     for (const Merge& m : pd.merges) {
@@ -170,12 +174,20 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
     const uint32_t slot = static_cast<uint32_t>(vals_.size());
     slotOf_[i] = slot;
     vals_.push_back(n.op == Op::Const ? n.value : 0);  // a constant: the same every vector
-    // A merger unit's leaf is written by the tree walk (mergedValue), not computed.
+    // A merger unit's leaf is written by the tree walk (mergedValue), a
+    // field's by runNext: not computed.
     if (n.op == Op::Const || n.op == Op::Chosen) continue;
+    if (n.op == Op::Field) {
+      fieldLeaves_.push_back({slot, static_cast<uint32_t>(n.value)});
+      continue;
+    }
     args.clear();
     for (NodeId a : n.args) args.push_back(slotOf_[static_cast<size_t>(a)]);
     stepOf[i] = static_cast<uint32_t>(all_.size());
-    all_.push_back(compile(n.op, n.value, n.type, args, slot, argSlots_, slow_));
+    // A state is read from the run's vector after the inputs.
+    const bool state = n.op == Op::State;
+    all_.push_back(compile(state ? Op::Input : n.op, state ? dag.inputCount() + n.value : n.value, n.type, args,
+                           slot, argSlots_, slow_));
     widest = std::max(widest, n.args.size());
   }
   operands_.reserve(widest);
@@ -192,6 +204,18 @@ Evaluator::Evaluator(const Program& p) : p_(p), slotOf_(p.dag.size(), 0), vals_(
     fieldOut_.push_back(std::move(o));
   }
   for (const Product& pd : p.products) productSlot_.push_back(slotOf_[static_cast<size_t>(pd.cond)]);
+  leaves_ = p.inputs().size() + p.states().size();
+  if (!p.next.empty()) {
+    // The next-state cones, whole, in id (topological) order.
+    std::vector<char> inNext(dag.size(), 0);
+    for (NodeId n : p.next) inNext[static_cast<size_t>(n)] = 1;
+    for (size_t i = dag.size(); i-- > 0;)
+      if (inNext[i])
+        for (NodeId a : dag.node(static_cast<NodeId>(i)).args) inNext[static_cast<size_t>(a)] = 1;
+    for (size_t i = 0; i < dag.size(); ++i)
+      if (inNext[i] && stepOf[i] != ~0u) nextSteps_.push_back(all_[stepOf[i]]);
+    for (NodeId n : p.next) nextSlot_.push_back(slotOf_[static_cast<size_t>(n)]);
+  }
   // A factored program is chosen on its tree (runTree): its parts each on its
   // own, which the pair-by-pair segments below do not model (they assume
   // every earlier condition computed). It gets a cone per condition and
@@ -539,6 +563,44 @@ void Evaluator::runTree(const std::vector<i128>& inputs, EvalResult& r, bool all
 }
 
 void Evaluator::run(const std::vector<i128>& inputs, EvalResult& r) {
+  if (inputs.size() < leaves_)
+    throw std::logic_error(fmt::format("Evaluator: a vector of {} values, the program has {} inputs and states",
+                                       inputs.size(), leaves_));
+  runAction(inputs, r);
+  if (!nextSlot_.empty()) runNext(inputs, r);
+}
+
+void Evaluator::runNext(const std::vector<i128>& inputs, EvalResult& r) {
+  for (const auto& [slot, f] : fieldLeaves_) vals_[slot] = r.fields[f];
+  exec(nextSteps_.data(), nextSteps_.data() + nextSteps_.size(), vals_.data(), inputs.data(), argSlots_.data(),
+       slow_.data(), operands_);
+  const auto& states = p_.states();
+  r.next.resize(states.size());
+  for (size_t s = 0; s < states.size(); ++s) {
+    const TypeSpec& t = states[s].type;
+    const i128 v = vals_[nextSlot_[s]];
+    r.next[s] = t.kind == VType::Bool ? (v != 0) : wrapTo(v, t.width, t.isSigned);
+  }
+}
+
+std::vector<i128> Evaluator::initialState() const {
+  std::vector<i128> s;
+  for (const StateDecl& d : p_.states()) s.push_back(d.init);
+  return s;
+}
+
+void Evaluator::step(const std::vector<i128>& inputs, std::vector<i128>& state, EvalResult& r) {
+  std::vector<i128> leaves(inputs);
+  leaves.insert(leaves.end(), state.begin(), state.end());
+  run(leaves, r);
+  state = r.next;
+}
+
+std::string Evaluator::formatState(size_t s, i128 v) const {
+  return p_.states()[s].type.kind == VType::Bool ? (v ? "true" : "false") : toString(v);
+}
+
+void Evaluator::runAction(const std::vector<i128>& inputs, EvalResult& r) {
   if (p_.factored()) {
     runTree(inputs, r, false);
     return;
@@ -573,17 +635,17 @@ EvalResult Evaluator::run(const std::vector<i128>& inputs) {
 }
 
 EvalResult Evaluator::runAll(const std::vector<i128>& inputs) {
-  if (p_.factored()) {
-    EvalResult r;
-    runTree(inputs, r, true);
-    return r;
-  }
-  execAll(inputs, all_);
-  int chosen = -1;
-  for (size_t k = 0; k < condSlot_.size() && chosen < 0; ++k)
-    if (vals_[condSlot_[k]]) chosen = static_cast<int>(k);
   EvalResult r;
-  store(chosen, r);
+  if (p_.factored()) {
+    runTree(inputs, r, true);
+  } else {
+    execAll(inputs, all_);
+    int chosen = -1;
+    for (size_t k = 0; k < condSlot_.size() && chosen < 0; ++k)
+      if (vals_[condSlot_[k]]) chosen = static_cast<int>(k);
+    store(chosen, r);
+  }
+  if (!nextSlot_.empty()) runNext(inputs, r);
   return r;
 }
 
@@ -604,11 +666,15 @@ std::string Evaluator::format(size_t field, i128 v) const {
   return "?";
 }
 
-std::string parseInputValue(const InputDecl& in, const std::string& text, i128* out) {
-  if (in.type.kind == VType::Bool) {
+namespace {
+
+// A value of type `type` for the input or state `name` (`what`).
+std::string parseValue(const char* what, const std::string& name, const TypeSpec& type, const std::string& text,
+                       i128* out) {
+  if (type.kind == VType::Bool) {
     if (text == "true" || text == "1") *out = 1;
     else if (text == "false" || text == "0") *out = 0;
-    else return fmt::format("input '{}' is a bool: give true or false, not '{}'", in.name, text);
+    else return fmt::format("{} '{}' is a bool: give true or false, not '{}'", what, name, text);
     return "";
   }
   std::optional<i128> v;
@@ -626,13 +692,23 @@ std::string parseInputValue(const InputDecl& in, const std::string& text, i128* 
   } else {
     v = parseDecimal(text);
   }
-  if (!v) return fmt::format("input '{}': '{}' is not an integer", in.name, text);
-  ValueType t = in.type.valueType();
+  if (!v) return fmt::format("{} '{}': '{}' is not an integer", what, name, text);
+  ValueType t = type.valueType();
   if (*v < t.lo || *v > t.hi)
-    return fmt::format("input '{}' of type {}: {} is out of range [{}, {}]", in.name, in.type.str(), text,
-                       toString(t.lo), toString(t.hi));
+    return fmt::format("{} '{}' of type {}: {} is out of range [{}, {}]", what, name, type.str(), text, toString(t.lo),
+                       toString(t.hi));
   *out = *v;
   return "";
+}
+
+}  // namespace
+
+std::string parseInputValue(const InputDecl& in, const std::string& text, i128* out) {
+  return parseValue("input", in.name, in.type, text, out);
+}
+
+std::string parseStateValue(const StateDecl& s, const std::string& text, i128* out) {
+  return parseValue("state", s.name, s.type, text, out);
 }
 
 }  // namespace gapps

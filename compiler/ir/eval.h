@@ -4,6 +4,12 @@
 // the output is the action of the first pair whose condition is true, ⊥ fields
 // and the no-pair case taking the field defaults, values stored modulo 2^width
 // into their field's type; `error` is true when no condition is true.
+//
+// A program with state (LANGUAGE.md, "State") is run a step at a time: the
+// vector a run takes is the inputs followed by the states' current values
+// (the leaves of the DAG, Program::inputNames()), and the result holds, after
+// the action, each state's next value, next(I, S, A) with A the action as
+// stored, wrapped into the state's type. step() runs a stream of steps.
 #pragma once
 
 #include <cstdint>
@@ -24,14 +30,19 @@ struct EvalResult {
   // chosen pair of a flat program, or one per part along a product; empty if none.
   std::vector<uint32_t> chosen;
   bool error = false;
+  // A program with state: each state's value in the next step (its defnext,
+  // stored into its type); empty for a program without state.
+  std::vector<i128> next;
 };
 
 class Evaluator {
 public:
   explicit Evaluator(const Program& p);
-  // inputs[i]: the value of input i (bools 0/1), within its declared type.
-  // Computes only what the result needs: the conditions of pairs 0..k, k the
-  // first true one, and pair k's action (see Step).
+  // inputs[i]: the value of input i (bools 0/1), within its declared type,
+  // then for a program with state the states' current values, in
+  // declaration order. Computes only what the result needs: the conditions
+  // of pairs 0..k, k the first true one, and pair k's action (see Step), then
+  // the states' next values.
   EvalResult run(const std::vector<i128>& inputs);
   // The same into r, reusing r's storage: no allocation once r.fields has the
   // field count (the co-simulation loop calls this once per vector).
@@ -45,6 +56,13 @@ public:
   i128 value(NodeId n) const { return vals_[slotOf_[static_cast<size_t>(n)]]; }
   // A field value as text: decimal, true/false, or a quoted string.
   std::string format(size_t field, i128 v) const;
+  // A state's value as text: decimal or true/false.
+  std::string formatState(size_t s, i128 v) const;
+  // The states at reset: each its :init.
+  std::vector<i128> initialState() const;
+  // One step of a stream: the inputs (without the states) and `state`, the
+  // states' current values, which become their next ones. O(run()).
+  void step(const std::vector<i128>& inputs, std::vector<i128>& state, EvalResult& r);
 
   // The evaluator's value of one node, by the same compiled step and the same
   // code as run(): for the test that checks it against ExprDag::apply.
@@ -104,6 +122,12 @@ private:
   // The result once the conditions of pairs 0..k are computed (and the
   // action of pair `chosen`, if not -1).
   void store(int chosen, EvalResult& r) const;
+  // The action of run(): the chosen pair and the fields as stored.
+  void runAction(const std::vector<i128>& inputs, EvalResult& r);
+  // r.next from the action in r: the Op::Field leaves take r.fields, then
+  // the cones of Program::next are computed whole (a cone may share nodes
+  // with conditions the lazy choice skipped). O(those cones).
+  void runNext(const std::vector<i128>& inputs, EvalResult& r);
   // A field's value v as an action stores it: wrapped into its type, or a
   // string's index in the field's table.
   i128 stored(size_t f, i128 v) const;
@@ -166,6 +190,12 @@ private:
   std::vector<uint32_t> condSlot_;           // pair k's condition value
   std::vector<uint32_t> actSlot_;            // pair k, field f: [k * fields + f], the action's slot, ~0u for ⊥
   std::vector<FieldOut> fieldOut_;
+  // The next-state cones (runNext): their steps, the slots of the Op::Field
+  // leaves with their fields, and of each state's next value.
+  std::vector<Step> nextSteps_;
+  std::vector<std::pair<uint32_t, uint32_t>> fieldLeaves_;  // (slot, field)
+  std::vector<uint32_t> nextSlot_;
+  size_t leaves_ = 0;  // inputs and states: the size of a run's vector
   std::vector<uint32_t> argSlots_;
   std::vector<Slow> slow_;
   std::vector<i128> operands_;  // scratch for ExprDag::apply
@@ -175,5 +205,7 @@ private:
 // or #x/#b integer for int inputs, true/false (or 1/0) for bools. Returns an
 // error message, empty on success; checks the declared range.
 std::string parseInputValue(const InputDecl& in, const std::string& text, i128* out);
+// The same for a state's value (`gapps eval NAME=VALUE` of a state).
+std::string parseStateValue(const StateDecl& s, const std::string& text, i128* out);
 
 }  // namespace gapps

@@ -102,6 +102,10 @@ NodeId ExprDag::addInput(ValueType t) {
   return intern(std::move(n));
 }
 
+NodeId ExprDag::addState(ValueType t) { return intern(Node{Op::State, t, {}, states_++}); }
+
+NodeId ExprDag::addField(size_t f, ValueType t) { return intern(Node{Op::Field, t, {}, static_cast<i128>(f)}); }
+
 NodeId ExprDag::addChosen(ValueType t) { return intern(Node{Op::Chosen, t, {}, chosen_++}); }
 
 NodeId ExprDag::substitute(NodeId root, const std::unordered_map<NodeId, NodeId>& with, std::string* err) {
@@ -404,6 +408,8 @@ NodeId ExprDag::make(Op op, std::vector<NodeId> args, std::string* err, int k) {
     case Op::Const:
     case Op::Input:
     case Op::Chosen:
+    case Op::State:
+    case Op::Field:
     case Op::And:
     case Op::Or: break;
   }
@@ -445,6 +451,8 @@ std::string ExprDag::print(NodeId id, const std::vector<std::string>& inputNames
       }
       return toString(n.value);
     case Op::Input: return inputNames[static_cast<size_t>(n.value)];
+    case Op::State: return inputNames[static_cast<size_t>(inputs_ + n.value)];
+    case Op::Field: return inputNames[static_cast<size_t>(inputs_ + states_ + n.value)];
     case Op::Chosen: return "chosen" + toString(n.value);
     default: break;
   }

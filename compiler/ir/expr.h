@@ -55,8 +55,14 @@ struct Node {
 
 class ExprDag {
 public:
-  // Inputs are registered first, in declaration order: input(i) is node i.
+  // Inputs are registered first, in declaration order: input(i) is node i;
+  // then the states (Op::State), in declaration order: state(s) is node
+  // inputCount() + s.
   NodeId addInput(ValueType t);
+  NodeId addState(ValueType t);
+  // The Op::Field leaf of field f (type t: the field's stored value), made
+  // once per field (hash-consed).
+  NodeId addField(size_t f, ValueType t);
   // A new Op::Chosen leaf of type t: what a product's part chooses at run time
   // (Product::Merge). Each call makes a distinct node.
   NodeId addChosen(ValueType t);
@@ -86,6 +92,7 @@ public:
   bool isTrue(NodeId id) const { return id == trueId_ && id != kNoNode; }
   bool isFalse(NodeId id) const { return id == falseId_ && id != kNoNode; }
   int inputCount() const { return inputs_; }
+  int stateCount() const { return states_; }
 
   const std::string& stringOf(i128 id) const { return strings_[static_cast<size_t>(id)]; }
   size_t stringCount() const { return strings_.size(); }
@@ -95,7 +102,8 @@ public:
   static i128 apply(Op op, const std::vector<i128>& a, i128 k, const ValueType& resultType);
 
   // S-expression text of a node, for `gapps reduce` and messages; `inputNames`
-  // names Input nodes.
+  // names the leaves: the inputs, then the states, then the fields
+  // (Program::inputNames()).
   std::string print(NodeId id, const std::vector<std::string>& inputNames,
                     const std::unordered_map<NodeId, std::string>* named = nullptr) const;
 
@@ -151,6 +159,7 @@ private:
   std::vector<std::string> strings_;
   std::unordered_map<std::string, i128> stringIds_;
   int inputs_ = 0;
+  int states_ = 0;
   int chosen_ = 0;
 };
 

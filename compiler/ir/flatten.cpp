@@ -88,6 +88,7 @@ bool flattenProgram(const Program& p, uint64_t maxPairs, Program* out, std::stri
   out->dag = p.dag;
   out->emptyGoals = p.emptyGoals;
   out->stringTables = p.stringTables;
+  out->next = p.next;  // over the fields as stored, which the flat program stores the same
   out->pairs.clear();
   out->products.clear();
   out->top.items.clear();

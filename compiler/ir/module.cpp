@@ -25,4 +25,26 @@ int Module::inputIndex(const std::string& n) const {
   return -1;
 }
 
+int Module::stateIndex(const std::string& n) const {
+  for (size_t i = 0; i < states.size(); ++i)
+    if (states[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+FieldReadError fieldReadError(const FieldDecl& f) {
+  FieldReadError e;
+  e.message = fmt::format("'{}' is an action field: fields are outputs, not values a goal or function can read",
+                          f.name);
+  const std::string mem = "last-" + f.name;
+  if (f.type.kind == VType::Str)
+    e.note = fmt::format("to remember what it was, declare a state and set it in a defnext, as in "
+                         "(declare-state ({} bool)) (defnext {} (= {} \"...\")), then read '{}'",
+                         mem, mem, f.name, mem);
+  else
+    e.note = fmt::format("to remember its value, declare a state and set it in a defnext, as in "
+                         "(declare-state ({} {})) (defnext {} {}), then read '{}'",
+                         mem, f.type.str(), mem, f.name, mem);
+  return e;
+}
+
 }  // namespace gapps

@@ -47,6 +47,19 @@ struct FieldDecl {
   std::string dfltString;    // string fields
 };
 
+// (declare-state (NAME TYPE [:init VALUE]) ...) and its (defnext NAME REX):
+// a register of the perception component (LANGUAGE.md, "State"). The body is
+// a ground Rex term (no ?variable: the front end refuses one), lowered after
+// the goals (reduce/finish.h) to the node Program::next holds.
+struct StateDecl {
+  std::string name;
+  TypeSpec type;
+  Loc loc;
+  i128 init = 0;               // bool: 0/1
+  const Term* next = nullptr;  // the defnext's Rex body; nullptr only after an error
+  Loc nextLoc;                 // the defnext form
+};
+
 struct ConstDecl {
   std::string name;
   const Term* value;  // Int term, or the symbol true/false
@@ -62,6 +75,11 @@ struct RexDef {
   int nvars;
   Loc loc;
   std::string headText;
+  // The first place the body names something that is both an action field and
+  // a defconst (the constant was substituted): an error where a defnext calls
+  // it (LANGUAGE.md), invalid if none.
+  Loc fieldConstClash;
+  std::string fieldConstName;
 };
 
 // A goal head: (ach PAT PARAMS) or (maint PAT PARAMS).
@@ -93,6 +111,7 @@ struct Module {
   std::string mainFile;
   std::vector<InputDecl> inputs;
   std::vector<FieldDecl> fields;
+  std::vector<StateDecl> states;  // declaration order, over every declare-state form
   std::map<std::string, ConstDecl> consts;
   std::map<std::string, std::vector<RexDef>> rexdefs;  // by name, in source order
   std::vector<GoalRule> rules;                         // single heads, source order
@@ -110,6 +129,18 @@ struct Module {
 
   int fieldIndex(const std::string& n) const;
   int inputIndex(const std::string& n) const;
+  int stateIndex(const std::string& n) const;
+  bool hasState() const { return !states.empty(); }
 };
+
+// The error for an action field's name read where a field is no value (any
+// Rex expression but a defnext's, LANGUAGE.md): fields are outputs, and how to
+// remember one. One place for the front end and the Rex lowering: the message,
+// and a note for the field's declaration.
+struct FieldReadError {
+  std::string message;
+  std::string note;
+};
+FieldReadError fieldReadError(const FieldDecl& f);
 
 }  // namespace gapps

@@ -55,9 +55,9 @@ const OpInfo kOps[] = {
     {Op::Eq, "=", 2, evEq},             {Op::Ne, "/=", 2, evNe},            {Op::Lt, "<", 2, evLt},
     {Op::Le, "<=", 2, evLe},            {Op::And, "and", -1, evAnd},        {Op::Or, "or", -1, evOr},
     {Op::Not, "not", 1, evNot},         {Op::Xor, "xor", 2, evXor},         {Op::Mux, "if", 3, evMux},
-    {Op::Chosen, "chosen", 0, evZero},
+    {Op::Chosen, "chosen", 0, evZero},  {Op::State, "state", 0, evZero},    {Op::Field, "field", 0, evZero},
 };
-static_assert(sizeof(kOps) / sizeof(kOps[0]) == static_cast<size_t>(Op::Chosen) + 1, "kOps: one row per Op");
+static_assert(sizeof(kOps) / sizeof(kOps[0]) == static_cast<size_t>(Op::Field) + 1, "kOps: one row per Op");
 
 }  // namespace
 

@@ -31,6 +31,15 @@ enum class Op {
   // the operand of a merger unit (Product::Merge). Never in a pair's
   // condition or action; value: its number, distinct per node.
   Chosen,
+  // A state's current value (a leaf, like an input; LANGUAGE.md, "State");
+  // value: the state's index in Module::states.
+  State,
+  // An action field as stored in this step (wrapped into its type, its
+  // default where the chosen pair leaves it ⊥ or no pair applies), a leaf
+  // read only by the next-state expressions (Program::next), which the
+  // evaluator, the SMT encoding and a backend bind to the action; value: the
+  // field's index. A string field's is its table index (an integer).
+  Field,
 };
 
 struct OpInfo {

@@ -10,6 +10,8 @@ namespace gapps {
 std::vector<std::string> Program::inputNames() const {
   std::vector<std::string> v;
   for (const auto& i : module->inputs) v.push_back(i.name);
+  for (const auto& s : module->states) v.push_back(s.name);
+  for (const auto& f : module->fields) v.push_back(f.name);
   return v;
 }
 
@@ -40,6 +42,7 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
     root(pd.cond);
     for (const Merge& m : pd.merges) root(m.out);
   }
+  for (NodeId n : p.next) root(n);
   while (!stack.empty()) {
     NodeId n = stack.back();
     stack.pop_back();
@@ -53,12 +56,28 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
   // Name a shared node once it would print as more than a few symbols; ids
   // increase topologically, so definitions come out before their uses.
   std::unordered_map<NodeId, std::string> named;
+  // A defnext's test of a string field is on its table index (Op::Field):
+  // printed with the string, as written.
+  for (size_t i = 0; i < dag.size() && p.hasState(); ++i) {
+    const Node& n = dag.node(static_cast<NodeId>(i));
+    if (!reach[i] || (n.op != Op::Eq && n.op != Op::Ne) || dag.node(n.args[0]).op != Op::Field) continue;
+    const size_t f = static_cast<size_t>(dag.node(n.args[0]).value);
+    if (p.fields()[f].type.kind != VType::Str || !dag.isConst(n.args[1])) continue;
+    std::string s = "\"";
+    for (char c : p.stringTables[f][static_cast<size_t>(dag.node(n.args[1]).value)]) {
+      if (c == '"' || c == '\\') s += '\\';
+      s += c;
+    }
+    named.emplace(static_cast<NodeId>(i), fmt::format("({} {} {}\")", opName(n.op), p.fields()[f].name, s));
+  }
   std::vector<int> size(dag.size(), 1);
   std::string out;
-  out += fmt::format("; program '{}': {} inputs, {} fields, {} pairs\n", p.module->name, p.inputs().size(),
+  out += fmt::format("; program '{}': {} inputs, {}{} fields, {} pairs\n", p.module->name, p.inputs().size(),
+                     p.hasState() ? fmt::format("{} state{}, ", p.states().size(), p.states().size() == 1 ? "" : "s")
+                                  : "",
                      p.fields().size(), p.pairs.size());
   for (size_t i = 0; i < dag.size(); ++i) {
-    if (!reach[i]) continue;
+    if (!reach[i] || named.count(static_cast<NodeId>(i))) continue;
     const Node& n = dag.node(static_cast<NodeId>(i));
     int s = 1;
     for (NodeId a : n.args) s += named.count(a) ? 1 : size[static_cast<size_t>(a)];
@@ -78,8 +97,15 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
                          pr.action[f] == kNoNode ? "_" : dag.print(pr.action[f], inputs, &named));
     out += fmt::format("  ; {} at {}\n", pr.origin.goal, sm.format(pr.origin.formLoc));
   };
+  // A state's next value: its defnext (ir/program.h, Program::next).
+  auto nextLines = [&]() {
+    for (size_t s = 0; s < p.next.size(); ++s)
+      out += fmt::format("next {} = {}  ; defnext at {}\n", p.states()[s].name, dag.print(p.next[s], inputs, &named),
+                         sm.format(p.states()[s].nextLoc));
+  };
   if (!p.factored()) {
     for (size_t k = 0; k < p.pairs.size(); ++k) pairLine(k, "");
+    nextLines();
     out += fmt::format("{} pairs\n", p.pairs.size());
     return out;
   }
@@ -115,6 +141,7 @@ std::string printProgram(const Program& p, const SourceManager& sm) {
     }
   };
   block(block, p.top, "");
+  nextLines();
   const uint64_t flat = flatCount(p, p.top);
   out += fmt::format("{} pairs in {} product{} ({} flat pairs)\n", p.pairs.size(), p.products.size(), p.products.size() == 1 ? "" : "s",
                      flat == UINT64_MAX ? std::string("over 2^64") : std::to_string(flat));

@@ -96,9 +96,19 @@ struct Program {
   std::vector<EmptyGoal> emptyGoals;
   // Per field: the string table (index 0 is the default); empty for other types.
   std::vector<std::vector<std::string>> stringTables;
+  // Per state (Module::states): its defnext, the node of its value in the
+  // next step, over the inputs, the states (Op::State) and the action as
+  // stored (Op::Field). Exact: storing it wraps it into the state's type, as
+  // a field's store does. Empty for a program without state.
+  std::vector<NodeId> next;
 
   const std::vector<FieldDecl>& fields() const { return module->fields; }
   const std::vector<InputDecl>& inputs() const { return module->inputs; }
+  const std::vector<StateDecl>& states() const { return module->states; }
+  bool hasState() const { return !module->states.empty(); }
+  // The names of the DAG's leaves, as ExprDag::print takes them: the inputs,
+  // then the states, then the fields (a program without state: its inputs,
+  // then its fields).
   std::vector<std::string> inputNames() const;
   // Some `and` was kept as a product; else the pairs are the program, in order.
   bool factored() const { return !products.empty(); }
@@ -113,7 +123,8 @@ struct Program {
 // symbols are printed once as `tK = ...` before the pairs, so the text stays
 // linear in the size of the DAG.
 // A factored program prints its tree: a product as a group `[*k] product of N
-// parts (F flat pairs)` with each part's items indented below it.
+// parts (F flat pairs)` with each part's items indented below it. A program
+// with state then prints a line per state, `next NAME = EXPR`, its defnext.
 std::string printProgram(const Program& p, const SourceManager& sm);
 
 // The number of pairs of the flat program of a block, item or product: sums

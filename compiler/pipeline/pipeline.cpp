@@ -14,6 +14,18 @@ CompiledProgram compileProgram(const std::string& path, const PipelineOptions& o
 }
 
 EmitResult lowerCircuit(const CompiledProgram& c, SelectorKind k, const std::string& toolVersion) {
+  if (c.design().hasState()) {
+    // The state registers, `step` and the next-state logic are the circuit
+    // side of LANGUAGE.md's "State", not built yet: refused here, before any
+    // backend sees an Op::State or Op::Field.
+    EmitResult r;
+    const StateDecl& s = c.design().states()[0];
+    r.errors.push_back({Severity::Error, s.loc,
+                        "programs with state need the state-register backend, which is not built yet: 'reduce', "
+                        "'eval' and 'check' take them, 'emit', 'testbench', 'cosim', 'synth' and 'equiv' do not",
+                        {}});
+    return r;
+  }
   EmitOptions eo;
   eo.selector = k;
   eo.toolVersion = toolVersion;

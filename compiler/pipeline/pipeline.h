@@ -45,7 +45,8 @@ struct CompiledProgram {
 CompiledProgram compileProgram(const std::string& path, const PipelineOptions& o);
 
 // The design's circuit with selector `k`: emitVerilog with the options that the
-// files record (the selector, -O).
+// files record (the selector, -O). A program with state is an error (located
+// at its first state) until the state-register backend exists.
 EmitResult lowerCircuit(const CompiledProgram& c, SelectorKind k, const std::string& toolVersion);
 
 // "gapps: N error(s), nothing written": the last line of every failed command.

@@ -185,6 +185,7 @@ void Finisher::finish(const Seq& top) {
   if (top) finishSeq(*top, wraps);
   if (prog_.products.empty()) prog_.top.items.clear();  // a flat program: the pairs in order
   buildStringTables();
+  finishStates();
 }
 
 void Finisher::finishSeq(const SeqNode& s, WrapStack& wraps) {
@@ -374,6 +375,37 @@ bool Finisher::buildMerges(Product& pd, const OriginRec* orig) {
     pd.merges.push_back(std::move(mg));
   }
   return true;
+}
+
+void Finisher::finishStates() {
+  if (mod_.states.empty()) return;
+  lower_.beginNextState(&prog_.stringTables);
+  prog_.next.assign(mod_.states.size(), kNoNode);
+  for (size_t s = 0; s < mod_.states.size(); ++s) {
+    const StateDecl& sd = mod_.states[s];
+    const Term* r = sd.next;
+    if (!r) continue;  // reported by the front end
+    // A bool state takes the literals 0 and 1 too, as a bool field does.
+    const bool literal01 = r->kind == TermKind::Int && (r->ival == 0 || r->ival == 1);
+    const NodeId n = sd.type.kind == VType::Bool && literal01 ? lower_.lowerBool(r) : lower_.lower(r);
+    checkGrowth(r->loc, "a Rex expression");
+    if (n == kNoNode) continue;
+    const ValueType& vt = prog_.dag.node(n).type;
+    if (vt.kind != sd.type.kind) {
+      diags_.error(r->loc, fmt::format("state '{}' of type {} takes {}, but '{}' is {}", sd.name, sd.type.str(),
+                                       kindText(sd.type.kind), texts_.shortText(r), kindText(vt.kind)));
+      continue;
+    }
+    const ValueType st = sd.type.valueType();
+    if (vt.kind == VType::Int && (vt.lo < st.lo || vt.hi > st.hi))
+      diags_.report({Severity::Warning, r->loc,
+                     fmt::format("the next value '{}' in [{}, {}] does not fit state '{}' of type {}: it is "
+                                 "stored modulo 2^{}",
+                                 texts_.shortText(r), toString(vt.lo), toString(vt.hi), sd.name, sd.type.str(),
+                                 sd.type.width),
+                     {}, "a value that does not fit its state", true, vt.lo, vt.hi});
+    prog_.next[s] = n;
+  }
 }
 
 void Finisher::buildStringTables() {

@@ -3,7 +3,8 @@
 // resolved under its bindings, its condition and actions lowered to the
 // expression DAG (through the reduction's RexLowering, whose caches the goal
 // evaluation filled), false pairs dropped, the products with their parts and
-// merger units built, then the string tables of the fields (finish.cpp).
+// merger units built, the string tables of the fields, then each state's
+// defnext, lowered in the Rex lowering's next-state mode (finish.cpp).
 // Internal to compiler/reduce/.
 //
 // Its state is its own: the lowerings of the conditions above the pairs being
@@ -44,7 +45,7 @@ public:
   Finisher& operator=(const Finisher&) = delete;
 
   // The program: the pairs of the top goal's sequence in order, each lowered,
-  // then the string tables.
+  // then the string tables, then the states' next values.
   void finish(const Seq& top);
 
 private:
@@ -95,6 +96,10 @@ private:
   // Each string field's table: its default first, then the strings its actions
   // can take, in order of their first appearance in the source.
   void buildStringTables();
+  // Each state's defnext lowered to Program::next, in the Rex lowering's
+  // next-state mode (a string field's table is known by then); a value that
+  // does not fit the state warned of as at a field's store.
+  void finishStates();
   // Stops once a term has grown past the limits of term.h (O(1) unless it
   // stops); the goals are reduced by now, so the message has no chain of goals.
   void checkGrowth(Loc at, const char* what) {

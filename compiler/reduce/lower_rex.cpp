@@ -19,6 +19,7 @@ namespace gapps {
 RexLowering::RexLowering(const Module& mod, ExprDag& dag, TermArena& terms, DiagEngine& diags)
     : mod_(mod), dag_(dag), terms_(terms), diags_(diags) {
   for (const InputDecl& in : mod_.inputs) inputNodes_.push_back(dag_.addInput(in.type.valueType()));
+  for (const StateDecl& st : mod_.states) stateNodes_.push_back(dag_.addState(st.type.valueType()));
   for (const RexOpInfo& r : rexOps()) ops_.emplace(terms_.intern(r.name), &r);
   trueName_ = terms_.intern("true");
   falseName_ = terms_.intern("false");
@@ -118,7 +119,9 @@ NodeId RexLowering::lowerUncached(const Term* t) {
       if (t->name == falseName_) return dag_.constBool(false);
       int i = mod_.inputIndex(n);
       if (i >= 0) return inputNodes_[static_cast<size_t>(i)];
+      if (int s = mod_.stateIndex(n); s >= 0) return stateNodes_[static_cast<size_t>(s)];
       if (auto b = bound_.find(t->name); b != bound_.end()) return b->second;
+      if (int f = mod_.fieldIndex(n); f >= 0) return fieldRead(t, static_cast<size_t>(f));
       diags_.error(t->loc, fmt::format("'{}' is not a Rex value here: not an input, constant or bound parameter", n),
                    chainNotes());
       return kNoNode;
@@ -174,13 +177,7 @@ NodeId RexLowering::lowerUncached(const Term* t) {
       // term is the input's symbol), where it is 2^N-1-a: the operand's syntax
       // decides, not its node, so (bitnot (+ x 0)) stays -x-1.
       auto v = ints(1);
-      int width = 0;
-      if (k[1]->kind == TermKind::Sym)
-        if (int i = mod_.inputIndex(*k[1]->name); i >= 0) {
-          const TypeSpec& ts = mod_.inputs[static_cast<size_t>(i)].type;
-          if (ts.kind == VType::Int && !ts.isSigned) width = ts.width;
-        }
-      return make(t, info->op, v, width);
+      return make(t, info->op, v, uintWidthOf(k[1]));
     }
     case RexForm::Shift: {
       NodeId a = lower(k[1]);
@@ -194,6 +191,8 @@ NodeId RexLowering::lowerUncached(const Term* t) {
       return make(t, info->op, {a}, static_cast<int>(k[2]->ival));
     }
     case RexForm::Compare: {
+      if (nextMode_ && !info->ordered)
+        if (std::optional<NodeId> r = stringFieldCompare(t, info->op)) return *r;
       const bool ordered = info->ordered;
       NodeId a = lower(k[1]), b = lower(k[2]);
       if (a == kNoNode || b == kNoNode) return kNoNode;
@@ -260,6 +259,16 @@ NodeId RexLowering::call(const Term* t) {
       if (ok) env = *e;
     }
     if (!ok) continue;
+    if (nextMode_ && d.fieldConstClash.valid()) {
+      std::vector<std::pair<Loc, std::string>> notes = chainNotes();
+      notes.push_back({t->loc, fmt::format("in the expansion of '{}' in a defnext", toString(t))});
+      diags_.error(d.fieldConstClash,
+                   fmt::format("'{}' is both an action field and a constant: a 'defnext' reads fields by name, so "
+                               "rename one of them",
+                               d.fieldConstName),
+                   notes);
+      return kNoNode;
+    }
     const Term* body = terms_.resolve(terms_.instantiate(d.body, base), env);
     if (terms_.overflowed()) {  // see term.h: the expansion is not lowered
       if (terms_.takeOverflowReport())
@@ -277,6 +286,89 @@ NodeId RexLowering::call(const Term* t) {
   for (const RexDef& d : it->second) notes.push_back({d.loc, fmt::format("candidate: {}", d.headText)});
   diags_.error(t->loc, fmt::format("no definition of '{}' matches the call '{}'", name, toString(t)), notes);
   return kNoNode;
+}
+
+void RexLowering::beginNextState(const std::vector<std::vector<std::string>>* tables) {
+  nextMode_ = true;
+  tables_ = tables;
+  byPtr_.clear();
+  byValue_.clear();
+}
+
+int RexLowering::uintWidthOf(const Term* t) const {
+  if (t->kind != TermKind::Sym) return 0;
+  const TypeSpec* ts = nullptr;
+  if (int i = mod_.inputIndex(*t->name); i >= 0)
+    ts = &mod_.inputs[static_cast<size_t>(i)].type;
+  else if (int s = mod_.stateIndex(*t->name); s >= 0)
+    ts = &mod_.states[static_cast<size_t>(s)].type;
+  return ts && ts->kind == VType::Int && !ts->isSigned ? ts->width : 0;
+}
+
+NodeId RexLowering::fieldRead(const Term* t, size_t f) {
+  const FieldDecl& fd = mod_.fields[f];
+  if (!nextMode_) {
+    // A goal reads a field through a defrex (the front end refuses a direct read).
+    const FieldReadError m = fieldReadError(fd);
+    std::vector<std::pair<Loc, std::string>> notes = chainNotes();
+    notes.push_back({fd.loc, m.note});
+    diags_.error(t->loc, m.message, notes);
+    return kNoNode;
+  }
+  if (fd.type.kind == VType::Str) {
+    diags_.error(t->loc,
+                 fmt::format("'{}' is a string field: a 'defnext' reads one only as (= {} \"text\") or (/= {} "
+                             "\"text\")",
+                             fd.name, fd.name, fd.name),
+                 chainNotes());
+    return kNoNode;
+  }
+  return dag_.addField(f, fd.type.valueType());
+}
+
+int RexLowering::stringFieldOf(const Term* t) const {
+  if (t->kind != TermKind::Sym || mod_.inputIndex(*t->name) >= 0 || mod_.stateIndex(*t->name) >= 0 ||
+      bound_.count(t->name))
+    return -1;
+  const int f = mod_.fieldIndex(*t->name);
+  return f >= 0 && mod_.fields[static_cast<size_t>(f)].type.kind == VType::Str ? f : -1;
+}
+
+std::optional<NodeId> RexLowering::stringFieldCompare(const Term* t, Op op) {
+  const Term* a = t->kids[1];
+  const Term* b = t->kids[2];
+  int f = stringFieldOf(a);
+  if (f < 0) {
+    f = stringFieldOf(b);
+    std::swap(a, b);
+  }
+  if (f < 0) return std::nullopt;
+  const std::string& name = mod_.fields[static_cast<size_t>(f)].name;
+  const NodeId other = stringFieldOf(b) >= 0 ? kNoNode : lower(b);
+  if (other != kNoNode && (dag_.node(other).op != Op::Const || dag_.node(other).type.kind != VType::Str)) {
+    diags_.error(t->loc,
+                 fmt::format("in '{}': a 'defnext' compares the string field '{}' only with a string literal, "
+                             "not with '{}'",
+                             toString(t), name, toString(b)),
+                 chainNotes());
+    return kNoNode;
+  }
+  if (other == kNoNode) {
+    if (stringFieldOf(b) >= 0)
+      diags_.error(t->loc,
+                   fmt::format("in '{}': a 'defnext' compares a string field only with a string literal", toString(t)),
+                   chainNotes());
+    return kNoNode;
+  }
+  // The field's stored value is its index in its table (Op::Field); a string
+  // the field never takes is no index, so the test is decided.
+  const std::vector<std::string>& table = (*tables_)[static_cast<size_t>(f)];
+  const std::string& s = dag_.stringOf(dag_.node(other).value);
+  const auto at = std::find(table.begin(), table.end(), s);
+  if (at == table.end()) return dag_.constBool(op == Op::Ne);
+  const NodeId leaf =
+      dag_.addField(static_cast<size_t>(f), ValueType::range(0, static_cast<i128>(table.size()) - 1));
+  return make(t, op, {leaf, dag_.constInt(at - table.begin())});
 }
 
 }  // namespace gapps

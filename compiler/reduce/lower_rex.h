@@ -5,9 +5,19 @@
 // but for the literals 0 and 1 where a bool is expected; strings compare only
 // with = and /=), and builds the exact-width nodes (expr.h). Results are cached
 // per term, by pointer and then by value, so a subexpression is lowered once.
+//
+// Two modes (LANGUAGE.md, "State"): the goals' (every expression of the
+// pairs), where an action field's name is an error, and, after
+// beginNextState(), the defnexts', where it reads the field as stored this
+// step (an Op::Field leaf; a string field only compared with = or /= to a
+// string, lowered to a test of its table index). The caches are cleared
+// between the two: a defrex body reads a field in one and not the other.
 #pragma once
 
+#include <optional>
+#include <string>
 #include <unordered_map>
+#include <vector>
 
 #include <absl/container/flat_hash_map.h>
 
@@ -29,10 +39,22 @@ public:
   // that are not terms (Op::Chosen leaves and the fold's accumulator). Its
   // name cannot be written in a source (it has a space). O(1).
   const Term* symbolFor(NodeId n);
+  // From here on, lowerings are of defnext bodies: fields are readable,
+  // string fields through `tables` (Program::stringTables, built by then).
+  void beginNextState(const std::vector<std::vector<std::string>>* tables);
 
 private:
   NodeId lowerUncached(const Term* t);
   NodeId call(const Term* t);
+  // A field's name read as a value: its Op::Field leaf in a defnext, else the
+  // error that fields are outputs.
+  NodeId fieldRead(const Term* t, size_t f);
+  // (= F "s") or (/= F "s") of a string field F in a defnext, as a test of
+  // F's table index; nullopt if neither operand names a string field.
+  std::optional<NodeId> stringFieldCompare(const Term* t, Op op);
+  int stringFieldOf(const Term* t) const;
+  // The width k of a (uint N) input or state named by the operand of a bitnot, else 0.
+  int uintWidthOf(const Term* t) const;
   NodeId make(const Term* at, Op op, std::vector<NodeId> args, int k = 0);
   std::string typeName(NodeId n) const;
   bool expectKind(const Term* at, NodeId n, VType kind, const char* what, const std::string* op = nullptr);
@@ -42,6 +64,9 @@ private:
   TermArena& terms_;
   DiagEngine& diags_;
   std::vector<NodeId> inputNodes_;
+  std::vector<NodeId> stateNodes_;
+  bool nextMode_ = false;
+  const std::vector<std::vector<std::string>>* tables_ = nullptr;
   absl::flat_hash_map<const std::string*, NodeId> bound_;  // symbolFor's names
   absl::flat_hash_map<const Term*, NodeId> byPtr_;
   absl::flat_hash_map<const Term*, NodeId, TermHash, TermEq> byValue_;

@@ -58,6 +58,8 @@ int opLevels(const ExprDag& dag, const Node& n) {
     case Op::Const:
     case Op::Input:
     case Op::Chosen:  // a merger unit's leaf: its part's out, added by product()
+    case Op::State:   // leaves; a program with state is not lowered yet (pipeline.cpp)
+    case Op::Field:
     case Op::Shl:
     case Op::Shr:
     case Op::Not:

@@ -261,7 +261,9 @@ std::string ExprLowering::expr(NodeId x) {
       return ref(a[0]) + " ? " + ref(a[1]) + " : " + ref(a[2]);
     case Op::Const:
     case Op::Input:
-    case Op::Chosen: break;
+    case Op::Chosen:
+    case Op::State:  // a program with state is not lowered yet (pipeline.cpp)
+    case Op::Field: break;
   }
   internal_ = fmt::format("no lowering for node {} ({})", x, opName(n.op));
   return "1'b0";
