@@ -20,7 +20,9 @@ data=$here/results/optimize
 rm -rf "$data"
 mkdir -p "$data"
 
-for f in "$root"/rules/*.gapps; do
+# Programs with state are left out until the state-register backend exists (circuit_rules, tests/lib/tools.sh).
+source "$root/tests/lib/tools.sh"
+for f in $(circuit_rules "$root"); do
   name=$(basename "$f" .gapps)
   for variant in plain O; do
     flag=()

@@ -100,7 +100,9 @@ spelled_synth() {
 }
 
 echo "selector.bench: whole cores of rules/*.gapps and their selectors alone" >&2
-for f in "$root"/rules/*.gapps; do
+# Programs with state are left out until the state-register backend exists (circuit_rules, tests/lib/tools.sh).
+source "$root/tests/lib/tools.sh"
+for f in $(circuit_rules "$root"); do
   name=$(basename "$f" .gapps)
   synth "ex_${name}_generic" "$f" --target generic
   synth "ex_${name}_ice40" "$f" --target ice40 --no-pnr

@@ -7,7 +7,7 @@ add_executable(gapps_tests
   unit/reduce_test.cpp unit/goal_test.cpp unit/rex_test.cpp unit/diagnostics_test.cpp unit/property_test.cpp
   unit/eval_fast_test.cpp unit/check_test.cpp unit/check_tree_test.cpp unit/verilog_test.cpp unit/sim_test.cpp
   unit/synth_test.cpp unit/output_test.cpp unit/fuzz_regressions_test.cpp unit/uart_test.cpp unit/run_test.cpp
-  unit/factor_test.cpp unit/selector_test.cpp)
+  unit/factor_test.cpp unit/selector_test.cpp unit/state_test.cpp)
 gapps_target_warnings(gapps_tests)
 target_link_libraries(gapps_tests PRIVATE gapps_pipeline gapps_analysis gapps_verilog gapps_eda gapps_sim gapps_gen
   nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)

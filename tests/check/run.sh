@@ -83,6 +83,34 @@ for cmd in emit cosim synth; do
   expect 0 "-O,--optimize" -- "$GAPPS" $cmd --help
 done
 
+# Programs with state: over the steps reachable from reset (k-induction), and
+# with --any-state over any state.
+expect 0 "complete over the reachable states: 'error' is never 1 in a step reachable from reset (k-induction closed at k=0)" \
+  "note: over any state (--any-state): incomplete: no condition holds for" "phase=3" \
+  "over 4 inputs and 2 states, over the steps reachable from reset (k-induction to k=20)" \
+  "complete: 0 dead pairs, 0 empty goals, 0 unknown" -- "$GAPPS" check --strict rules/door.gapps
+expect 0 "as free inputs (--any-state)" "warning: incomplete: the program does not strongly satisfy its goal" "phase=3" \
+  -- "$GAPPS" check --any-state rules/door.gapps
+expect 1 "incomplete" -- "$GAPPS" check --strict --any-state rules/door.gapps
+expect 0 "complete over the reachable states" "over any state (--any-state): complete" -- "$GAPPS" check rules/line_follower.gapps
+expect 0 "$T/state_refuted.gapps:9:1: warning: incomplete: 'error' is 1 at step 3 from reset of this input sequence (the evaluator agrees):" \
+  "    step 0: bump=true; state n=0" "    step 2: bump=true; state n=2" "    step 3: bump=false; state n=3  -> error=1" \
+  -- "$GAPPS" check $T/state_refuted.gapps
+expect 1 "incomplete" -- "$GAPPS" check --strict $T/state_refuted.gapps
+expect 0 "completeness over the reachable states unknown: no sequence of up to 6 steps from reset gives 'error' = 1, and the induction did not close up to k=5 (--depth 5)" \
+  "note: over any state (--any-state): incomplete: no condition holds for tick=false n=250" \
+  -- "$GAPPS" check --depth 5 $T/state_deep.gapps
+expect 1 "completeness unknown" -- "$GAPPS" check --strict --depth 5 $T/state_deep.gapps
+expect 0 "k-induction closed at k=49" -- "$GAPPS" check --depth 60 $T/state_deep.gapps
+expect 0 "$T/state_unreached.gapps:7:32: warning: pair [0] can never be chosen in a step reachable from reset (a state no input sequence reaches chooses it; k-induction closed at k=0)" \
+  "complete: 1 dead pair" -- "$GAPPS" check $T/state_unreached.gapps
+expect 0 "complete: 0 dead pairs" -- "$GAPPS" check --any-state $T/state_unreached.gapps
+# -O takes the states as free inputs: the unreachable pair stays.
+expect 0 "-O: 0 of 3 pairs dropped" "-O: the optimised program is equivalent (proved for every input and state, the next states too)" \
+  -- "$GAPPS" check -O $T/state_unreached.gapps
+expect 0 "--depth" "--any-state" -- "$GAPPS" check --help
+expect 2 -- "$GAPPS" check --depth -1 rules/door.gapps
+
 # Usage and compile errors.
 expect 0 "--timeout-ms" "--strict" -- "$GAPPS" check --help
 expect 2 -- "$GAPPS" check --timeout-ms nope $T/full.gapps

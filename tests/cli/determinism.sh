@@ -43,7 +43,10 @@ gen=$tmp/generated.gapps
   echo ')))'
 } > "$gen"
 
-progs=(rules/*.gapps fuzz/corpus/conj_merge.gapps fuzz/corpus/prio_and.gapps fuzz/corpus/defrex_dispatch.gapps
+# Programs with state are left out until the state-register backend exists (circuit_rules, tests/lib/tools.sh).
+source tests/lib/tools.sh
+mapfile -t stateless < <(circuit_rules . | sed "s|^\./||")
+progs=("${stateless[@]}" fuzz/corpus/conj_merge.gapps fuzz/corpus/prio_and.gapps fuzz/corpus/defrex_dispatch.gapps
        fuzz/corpus/deep_rex.gapps "$gen")
 for f in "${progs[@]}"; do
   name=$(basename "$f" .gapps)

@@ -38,6 +38,28 @@ printf 'heading\nabc\n' > "$tmp/bad.csv"
 msg=$("$gapps" eval $src --csv "$tmp/bad.csv" 2>&1 >/dev/null); code=$?
 expect "bad csv cell exit" 1 $code
 expect "bad csv cell location" "$tmp/bad.csv:2:1: error: input 'heading': 'abc' is not an integer" "$msg"
+# A program with state: NAME=VALUE names states too (an unnamed one is its
+# :init), the next states follow error=; --csv runs the rows as steps from
+# reset, each row with the state during its step.
+lf=rules/line_follower.gapps
+out=$("$gapps" eval $lf line-left=true | tr '\n' ' ')
+expect "eval with state" 'left-wheel=60 right-wheel=200 speech="" pair=3 error=false next.side=-1 next.backing=0 ' "$out"
+out=$("$gapps" eval $lf side=1 backing=3 line-right=true | tr '\n' ' ')
+expect "eval with states named" 'left-wheel=-150 right-wheel=-150 speech="" pair=1 error=false next.side=1 next.backing=2 ' "$out"
+out=$("$gapps" eval rules/door.gapps | tr '\n' ' ')
+expect "eval: a state at its :init" 'motor=0 lamp=false pair=0 error=false next.phase=0 next.hold=8 ' "$out"
+printf 'line-left,line-right,bumper\n1,0,0\n0,0,0\n0,0,1\n0,0,0\n0,0,0\n' > "$tmp/lf.csv"
+out=$("$gapps" eval $lf --csv "$tmp/lf.csv")
+expect "eval --csv with state: steps from reset" $'left-wheel,right-wheel,speech,pair,error,side,backing\n60,200,"",3,false,0,0\n-160,160,"",5,false,-1,0\n-150,-150,"ouch",0,false,-1,0\n-150,-150,"",1,false,-1,5\n-150,-150,"",1,false,-1,4' "$out"
+printf 'side\n1\n' > "$tmp/state.csv"
+msg=$("$gapps" eval $lf --csv "$tmp/state.csv" 2>&1 >/dev/null); code=$?
+expect "csv naming a state exit" 1 $code
+expect "csv naming a state" "$tmp/state.csv:1:1: error: 'side' is a state of 'line_follower': the rows are the inputs of successive steps from reset, and each step's state comes from the steps before it" "$msg"
+"$gapps" eval $lf side=2 >/dev/null 2>&1; expect "out-of-range state is bad usage" 2 $?
+msg=$("$gapps" eval $lf nosuch=1 2>&1); expect "unknown name, with state" "gapps eval: 'nosuch' is not an input or a state of 'line_follower'" "$msg"
+msg=$("$gapps" emit -o "$tmp/e" $lf 2>&1 | head -1); code=$?
+expect "emit refuses a program with state" "rules/line_follower.gapps:36:4: error: programs with state need the state-register backend, which is not built yet: 'reduce', 'eval' and 'check' take them, 'emit', 'testbench', 'cosim', 'synth' and 'equiv' do not" "$msg"
+[ ! -e "$tmp/e" ] || { echo "FAIL emit of a program with state wrote $tmp/e"; fail=$((fail+1)); }
 "$gapps" reduce tests/golden/errors/type_field.gapps >/dev/null 2>&1; expect "compile error exit" 1 $?
 "$gapps" bogus >/dev/null 2>&1; expect "unknown command" 2 $?
 "$gapps" >/dev/null 2>&1; expect "no command" 2 $?

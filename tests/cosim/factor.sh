@@ -50,7 +50,8 @@ grep -q "Shaped by arrival" "$tmp/shaped/"*.v || fail "$(basename "${progs[-1]}"
 # Formal: factored = flat (the combinational core; the registered module is the
 # same registers around it) for every example and the generated programs whose
 # flat circuit is small.
-for prog in "$root"/rules/*.gapps "${progs[0]}" "${progs[1]}" "${progs[2]}" "${progs[4]}" "${progs[5]}" "${progs[-1]}"; do
+# Programs with state are left out until the state-register backend exists (circuit_rules, tests/lib/tools.sh).
+for prog in $(circuit_rules "$root") "${progs[0]}" "${progs[1]}" "${progs[2]}" "${progs[4]}" "${progs[5]}" "${progs[-1]}"; do
   rc=0
   "$gapps" equiv --flat --core-only "$prog" >"$tmp/equiv.log" 2>&1 || rc=$?
   if [ "$rc" != 0 ] || ! grep -q "core (combinational): proved equivalent" "$tmp/equiv.log"; then

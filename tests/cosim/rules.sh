@@ -16,7 +16,8 @@ cache=$2
 need verilator
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-for f in "$root"/rules/*.gapps; do
+# Programs with state are left out until the state-register backend exists (circuit_rules, tests/lib/tools.sh).
+for f in $(circuit_rules "$root"); do
   name=$(basename "$f" .gapps)
   rc=0
   "$gapps" cosim "$f" --selector both --vectors 100000 --cache-dir "$cache" --no-progress >"$tmp/$name.log" 2>&1 || rc=$?

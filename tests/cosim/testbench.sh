@@ -16,7 +16,8 @@ run_tb() {
 }
 
 n=2000
-for f in "$root"/rules/*.gapps; do
+# Programs with state are left out until the state-register backend exists (circuit_rules, tests/lib/tools.sh).
+for f in $(circuit_rules "$root"); do
   name=$(basename "$f" .gapps)
   for sel in linear log; do
     dir="$tmp/$name-$sel"

@@ -40,7 +40,8 @@ cat >"$tmp/bools.gapps" <<'G'
 (declare-action-vector (y bool))
 (top-goal (prio (if (and a b) (do y true)) (if a (do y false))))
 G
-for src in "$root"/rules/*.gapps "$tmp/wide.gapps" "$tmp/bools.gapps"; do
+# Programs with state are left out until the state-register backend exists (circuit_rules, tests/lib/tools.sh).
+for src in $(circuit_rules "$root") "$tmp/wide.gapps" "$tmp/bools.gapps"; do
   name=$(basename "$src" .gapps)
   d="$tmp/emit-$name"
   if ! "$gapps" emit "$src" --interface uart -o "$d" >"$tmp/out" 2>&1; then

@@ -11,3 +11,14 @@ need() {
     fi
   done
 }
+
+# The examples that the Verilog, co-simulation and synthesis tests take:
+# rules/*.gapps but the programs with state, which the backend refuses until
+# the state-register backend exists (issue 21's circuit side; lift this with
+# it). `circuit_rules ROOT` prints their paths, one a line.
+circuit_rules() {
+  local f
+  for f in "$1"/rules/*.gapps; do
+    grep -q '(declare-state' "$f" || echo "$f"
+  done
+}

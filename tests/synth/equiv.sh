@@ -25,7 +25,8 @@ ok() { echo "ok: $*"; }
 
 # ---- 1. every example
 f0=$FAILS
-for f in "$ROOT"/rules/*.gapps; do
+# Programs with state are left out until the state-register backend exists (circuit_rules, tests/lib/tools.sh).
+for f in $(circuit_rules "$ROOT"); do
   name=$(basename "$f" .gapps)
   out=$("$GAPPS" equiv "$f" 2>&1)
   rc=$?

@@ -286,7 +286,7 @@ TEST(Check, VerdictsAgreeWithTheEvaluatorOnEveryProgram) {
     SCOPED_TRACE(f);
     auto c = load(f);
     const Program& p = *c->program;
-    CheckResult r = checkProgram(p, {});
+    CheckResult r = checkProgram(p, gapps::testing::anyStateOptions(p));
     EXPECT_TRUE(r.internalErrors.empty());
     EXPECT_EQ(r.unknowns, 0);
     expectDeadPairsRemovable(p, r, 100);
@@ -357,9 +357,10 @@ TEST(Optimize, EquivalentOnEveryProgram) {
     EXPECT_LE(rep.condNodesAfter, rep.condNodesBefore);
     EquivResult eq = checkEquivalent(p, q, {});
     EXPECT_EQ(eq.equal, Verdict::Holds);
-    CheckResult rq = checkProgram(q, {});
+    const CheckOptions any = gapps::testing::anyStateOptions(p);
+    CheckResult rq = checkProgram(q, any);
     EXPECT_EQ(rq.deadCount(), 0u);
-    EXPECT_EQ(rq.complete, checkProgram(p, {}).complete);
+    EXPECT_EQ(rq.complete, checkProgram(p, any).complete);
     Evaluator ea(p), eb(q);
     for (int i = 0; i < 3000; ++i) {
       std::vector<i128> in = randomInputs(p, rng);
@@ -424,6 +425,7 @@ TEST(Optimize, CircuitsProvedEquivalentByYosys) {
     if (f.rfind("rules/", 0) != 0) continue;
     SCOPED_TRACE(f);
     auto c = load(f);
+    if (c->program->hasState()) continue;  // not lowered to Verilog until the state-register backend
     Program q = optimizeProgram(*c->program, {});
     EmitOptions eo;
     EmitResult a = emitVerilog(*c->program, c->sources, eo), b = emitVerilog(q, c->sources, eo);

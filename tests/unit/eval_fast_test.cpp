@@ -151,8 +151,8 @@ EvalResult reference(const Program& p, const std::vector<i128>& in, std::vector<
       vals[i] = n.value;
       continue;
     }
-    if (n.op == Op::Input) {
-      vals[i] = in[static_cast<size_t>(n.value)];
+    if (n.op == Op::Input || n.op == Op::State) {  // the vector: the inputs, then the states
+      vals[i] = in[static_cast<size_t>(n.op == Op::State ? dag.inputCount() + n.value : n.value)];
       continue;
     }
     ops.clear();
@@ -206,8 +206,10 @@ void checkProgram(const Program& p, std::mt19937_64& rng, int vectors) {
   std::vector<i128> vals;
   for (int i = 0; i < vectors; ++i) {
     std::vector<i128> in;
-    for (const InputDecl& d : p.inputs()) {
-      ValueType t = d.type.valueType();
+    std::vector<ValueType> types;  // the inputs, then the states (any state)
+    for (const InputDecl& d : p.inputs()) types.push_back(d.type.valueType());
+    for (const StateDecl& d : p.states()) types.push_back(d.type.valueType());
+    for (const ValueType& t : types) {
       std::vector<i128> c = valuesOf(t, rng, 1);
       in.push_back(rng() % 3 == 0 ? c[rng() % (c.size() - 1)] : c.back());
     }

@@ -32,10 +32,21 @@ inline i128 randomValue(const ValueType& t, std::mt19937_64& rng) {
   return lo + static_cast<i128>(span == 0 ? r : r % span);
 }
 
+// A random vector for Evaluator::run: the inputs, then for a program with
+// state its states (any state: the combinational view, --any-state).
 inline std::vector<i128> randomInputs(const Program& p, std::mt19937_64& rng) {
   std::vector<i128> v;
   for (const InputDecl& in : p.inputs()) v.push_back(randomValue(in.type.valueType(), rng));
+  for (const StateDecl& s : p.states()) v.push_back(randomValue(s.type.valueType(), rng));
   return v;
+}
+
+// The check options under which random vectors (randomInputs) are a fair
+// test: for a program with state, over any state.
+inline CheckOptions anyStateOptions(const Program& p) {
+  CheckOptions o;
+  o.anyState = p.hasState();
+  return o;
 }
 
 // On n random vectors: where `check` says complete, no vector errs; every pair

@@ -47,7 +47,8 @@ emit_one() {
   module_of "$j"
 }
 
-programs=("$ROOT"/rules/*.gapps)
+# Programs with state are left out until the state-register backend exists (circuit_rules, tests/lib/tools.sh).
+mapfile -t programs < <(circuit_rules "$ROOT")
 if [ -n "$GEN" ]; then
   [ -x "$GEN" ] || { echo "lint: $GEN is not executable"; exit 2; }
   # Benchmark programs of every kind and two sizes, and a few random programs.
@@ -89,7 +90,7 @@ done
 
 echo "== (b) equivalence of the two selectors: yosys SAT miter on the cores of rules/*.gapps"
 f0=$FAILS
-for src in "$ROOT"/rules/*.gapps; do
+for src in $(circuit_rules "$ROOT"); do
   name=$(basename "$src" .gapps)
   lin="$TMP/out/$name.linear" log="$TMP/out/$name.log"
   m=$(module_of "$(ls "$lin"/*.json)")
