@@ -1,6 +1,6 @@
 // gapps-gen: writes a generated Gapps program (tests/gen/gen.h) to stdout or a file.
 //
-//   gapps-gen --seed S --size N [--kind random|bench-rules|bench-deep|bench-wide|factor|bench-factor|bench-merge] [-o FILE]
+//   gapps-gen --seed S --size N [--kind random|state|bench-rules|bench-deep|bench-wide|factor|bench-factor|bench-merge] [-o FILE]
 //
 // The same seed, size and kind always give the same program. Exit codes: 0 ok,
 // 1 the output file could not be written, 2 bad usage.
@@ -21,8 +21,11 @@ int main(int argc, char** argv) {
   app.add_option("--size", size,
                  "random: 1..6, the number of predicate levels and their width; bench-*: about the pairs produced")
       ->check(CLI::PositiveNumber);
-  app.add_option("--kind", kindText, "random, bench-rules, bench-deep, bench-wide, factor, bench-factor or bench-merge")
-      ->check(CLI::IsMember({"random", "bench-rules", "bench-deep", "bench-wide", "factor", "bench-factor", "bench-merge"}));
+  app.add_option("--kind", kindText,
+                 "random, state (random with registers), bench-rules, bench-deep, bench-wide, factor, bench-factor or "
+                 "bench-merge")
+      ->check(CLI::IsMember(
+          {"random", "state", "bench-rules", "bench-deep", "bench-wide", "factor", "bench-factor", "bench-merge"}));
   app.add_option("-o,--output", out, "write the program to FILE (atomically) instead of stdout");
   if (auto rc = gapps::parseCommandLine(app, argc, argv)) return *rc;
   gapps::gen::Options o;

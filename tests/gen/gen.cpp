@@ -24,6 +24,7 @@ std::optional<Kind> parseKind(const std::string& s) {
   if (s == "factor") return Kind::Factor;
   if (s == "bench-factor") return Kind::BenchFactor;
   if (s == "bench-merge") return Kind::BenchMerge;
+  if (s == "state") return Kind::State;
   return std::nullopt;
 }
 
@@ -124,14 +125,19 @@ struct Scope {
   // A defrex body must not mention its head's constant symbols: a plain symbol
   // of a head that the body mentions is a Rex parameter (LANGUAGE.md).
   std::vector<std::string> avoidObjs;
+  bool fields = false;  // a defnext body: the action fields are values
 };
 
 class RandomGen {
 public:
-  RandomGen(uint64_t seed, int size) : rng_(seed), size_(std::max(1, std::min(size, 6))) {}
+  // withState: Kind::State. Every draw for the state is made only then, so
+  // that the random kind's programs are the same as without it.
+  RandomGen(uint64_t seed, int size, bool withState = false)
+      : rng_(seed), size_(std::max(1, std::min(size, 6))), withState_(withState) {}
 
   RandomProgram run() {
     genDecls();
+    if (withState_) genStates();
     genFamilies();
     genPreds();
     genRules();
@@ -144,6 +150,7 @@ public:
       double e = est(*p_.top, false);
       if (p_.top->kind != Goal::Do && e >= 1 && e <= kTopCap) break;
     }
+    if (withState_) genNexts();
     return std::move(p_);
   }
 
@@ -217,9 +224,121 @@ private:
     return {0, (static_cast<i128>(1) << in.width) - 1};
   }
 
+  // ---- state (Kind::State) -------------------------------------------------
+
+  static Range typeRange(int width, bool isSigned) {
+    if (isSigned) return {-(static_cast<i128>(1) << (width - 1)), (static_cast<i128>(1) << (width - 1)) - 1};
+    return {0, (static_cast<i128>(1) << width) - 1};
+  }
+
+  // One to three registers of the kinds gen.h lists; their defnexts come last (genNexts).
+  void genStates() {
+    static const char* kinds[] = {"timer", "latch", "counter", "copy", "expression"};
+    int n = rng_.between(1, 3);
+    for (int i = 0; i < n; ++i) {
+      StateSpec s;
+      s.name = "s" + std::to_string(i);
+      s.kind = kinds[rng_.below(5)];
+      if (s.kind == "latch") {
+        s.type = Type::Bool;
+        s.width = 1;
+      } else if (s.kind == "copy") {
+        const FieldSpec& f = p_.fields[static_cast<size_t>(rng_.below(static_cast<int>(p_.fields.size())))];
+        s.type = f.type == Type::Int ? Type::Int : Type::Bool;  // a string field's copy: whether it said a string
+        s.width = f.type == Type::Int ? f.width : 1;
+        s.isSigned = f.type == Type::Int && f.isSigned;
+        copyOf_.push_back(static_cast<int>(&f - p_.fields.data()));
+      } else if (s.kind == "expression" && rng_.chance(30)) {
+        s.type = Type::Bool;
+        s.width = 1;
+      } else {
+        s.type = Type::Int;
+        s.isSigned = s.kind != "timer" && rng_.chance(30);
+        s.width = rng_.between(2, 5);
+      }
+      if (s.kind != "copy") copyOf_.push_back(-1);
+      if (rng_.chance(50)) {
+        s.writeInit = true;
+        const Range r = s.type == Type::Bool ? Range{0, 1} : typeRange(s.width, s.isSigned);
+        s.init = static_cast<int64_t>(r.lo) + rng_.below(static_cast<int>(r.hi - r.lo + 1));
+      }
+      p_.states.push_back(s);
+    }
+  }
+
+  RexP stateRef(size_t i) { return mkNamed(Rex::State, p_.states[i].name, static_cast<int>(i)); }
+  RexP fieldRef(size_t f) { return mkNamed(Rex::Field, p_.fields[f].name, static_cast<int>(f)); }
+
+  // An int state, or in a defnext an int field as stored; nullptr if none.
+  std::pair<RexP, Range> stateIntLeaf(const Scope& sc) {
+    std::vector<std::pair<RexP, Range>> c;
+    for (size_t i = 0; i < p_.states.size(); ++i)
+      if (p_.states[i].type == Type::Int) c.push_back({stateRef(i), typeRange(p_.states[i].width, p_.states[i].isSigned)});
+    for (size_t f = 0; sc.fields && f < p_.fields.size(); ++f)
+      if (p_.fields[f].type == Type::Int) c.push_back({fieldRef(f), typeRange(p_.fields[f].width, p_.fields[f].isSigned)});
+    if (c.empty()) return {nullptr, {}};
+    return c[static_cast<size_t>(rng_.below(static_cast<int>(c.size())))];
+  }
+
+  // A bool state, or in a defnext a bool field, or a string field compared
+  // with one of its strings or one it never takes; nullptr if none.
+  RexP stateBoolLeaf(const Scope& sc) {
+    std::vector<RexP> c;
+    for (size_t i = 0; i < p_.states.size(); ++i)
+      if (p_.states[i].type == Type::Bool) c.push_back(stateRef(i));
+    for (size_t f = 0; sc.fields && f < p_.fields.size(); ++f)
+      if (p_.fields[f].type == Type::Bool) c.push_back(fieldRef(f));
+      else if (p_.fields[f].type == Type::Str) c.push_back(sayTest(f));
+    if (c.empty()) return nullptr;
+    return c[static_cast<size_t>(rng_.below(static_cast<int>(c.size())))];
+  }
+
+  RexP sayTest(size_t f) {
+    auto lit = std::make_shared<Rex>();
+    lit->kind = Rex::StrLit;
+    lit->text = rng_.chance(15) ? std::string("never") : rng_.pick(p_.fields[f].strings);
+    return mkOp(rng_.chance(70) ? "=" : "/=", {fieldRef(f), lit});
+  }
+
+  // Each state's defnext, by its kind: a timer set by a condition and counting
+  // down, a latch set and cleared, a counter (saturating, or wrapping at the
+  // store), a copy of a field, or an expression over everything a defnext reads.
+  void genNexts() {
+    Scope sc;
+    sc.famLimit = static_cast<int>(p_.families.size());
+    sc.fields = true;
+    for (size_t i = 0; i < p_.states.size(); ++i) {
+      StateSpec& s = p_.states[i];
+      const RexP self = stateRef(i);
+      const Range r = s.type == Type::Bool ? Range{0, 1} : typeRange(s.width, s.isSigned);
+      if (s.kind == "timer") {
+        s.next = mkOp("if", {genBool(sc, 1), mkInt(rng_.between(1, static_cast<int>(r.hi))),
+                             mkOp("max", {mkInt(0), mkOp("-", {self, mkInt(1)})})});
+      } else if (s.kind == "latch") {
+        s.next = mkOp("if", {genBool(sc, 1), mkBool(true), mkOp("if", {genBool(sc, 1), mkBool(false), self})});
+      } else if (s.kind == "counter") {
+        RexP up = mkOp("+", {self, mkInt(1)});
+        if (rng_.chance(50)) up = mkOp("min", {mkInt(static_cast<int64_t>(r.hi)), up});  // else it wraps at the store
+        s.next = mkOp("if", {genBool(sc, 1), up, rng_.chance(50) ? self : mkInt(0)});
+      } else if (s.kind == "copy") {
+        const size_t f = static_cast<size_t>(copyOf_[i]);
+        if (p_.fields[f].type == Type::Str)
+          s.next = sayTest(f);
+        else if (p_.fields[f].type == Type::Bool && rng_.chance(50))
+          s.next = mkOp("or", {fieldRef(f), self});
+        else
+          s.next = fieldRef(f);
+      } else {
+        s.next = s.type == Type::Bool ? genBool(sc, 2, true) : genInt(sc, 2).first;  // wraps at the store
+      }
+    }
+  }
+
   // ---- Rex expressions -----------------------------------------------------
 
   std::pair<RexP, Range> intLeaf(const Scope& sc) {
+    if (withState_ && rng_.chance(25))
+      if (auto l = stateIntLeaf(sc); l.first) return l;
     for (int attempt = 0; attempt < 4; ++attempt) {
       int c = rng_.below(10);
       if (c <= 2) {
@@ -347,6 +466,10 @@ private:
         if (x.kind == Rex::Input && !p_.inputs[static_cast<size_t>(x.index)].isSigned) {
           i128 m = (static_cast<i128>(1) << p_.inputs[static_cast<size_t>(x.index)].width) - 1;
           out = {m - ra.hi, m - ra.lo};
+        } else if (x.kind == Rex::State && p_.states[static_cast<size_t>(x.index)].type == Type::Int &&
+                   !p_.states[static_cast<size_t>(x.index)].isSigned) {  // of a (uint N) state too
+          i128 m = (static_cast<i128>(1) << p_.states[static_cast<size_t>(x.index)].width) - 1;
+          out = {m - ra.hi, m - ra.lo};
         } else if (x.kind == Rex::Param) {
           out = {-kParamBound - 1, 65535};  // either form: a parameter may stand for a (uint 16) input
         } else {
@@ -384,6 +507,8 @@ private:
   // bool field's value, an operand of and/or/not/xor), where the literals 0 and 1
   // stand for false and true; not a defrex body or a multiplexer's branch.
   RexP boolLeaf(const Scope& sc, bool intFormOk) {
+    if (withState_ && rng_.chance(25))
+      if (RexP l = stateBoolLeaf(sc)) return l;
     int c = rng_.below(10);
     if (c <= 3) {
       auto bs = inputsOf(Type::Bool);
@@ -406,7 +531,9 @@ private:
   }
 
   static bool mentionsInput(const Rex& r) {
-    if (r.kind == Rex::Input || r.kind == Rex::Param || r.kind == Rex::Call) return true;
+    if (r.kind == Rex::Input || r.kind == Rex::Param || r.kind == Rex::Call || r.kind == Rex::State ||
+        r.kind == Rex::Field)
+      return true;
     for (const RexP& a : r.args)
       if (mentionsInput(*a)) return true;
     return false;
@@ -939,6 +1066,8 @@ private:
 
   Rng rng_;
   int size_;
+  bool withState_ = false;
+  std::vector<int> copyOf_;  // per state: the field a copy copies, else -1
   int levels_ = 1;
   RandomProgram p_;
   std::vector<Range> famRange_;
@@ -972,6 +1101,7 @@ const Subst kNoSubst = [](const std::string&, bool) -> std::optional<std::string
 }  // namespace
 
 RandomProgram generateRandom(uint64_t seed, int size) { return RandomGen(seed, size).run(); }
+RandomProgram generateRandomState(uint64_t seed, int size) { return RandomGen(seed, size, true).run(); }
 
 std::string renderAtom(const Atom& a, const Subst& s) {
   switch (a.kind) {
@@ -992,7 +1122,9 @@ std::string renderRex(const RandomProgram& p, const Rex& r, const Subst& s) {
       return r.ival ? "true" : "false";
     case Rex::StrLit: return quote(r.text);
     case Rex::Input:
-    case Rex::Const: return r.text;
+    case Rex::Const:
+    case Rex::State:
+    case Rex::Field: return r.text;
     case Rex::Param:
       if (auto t = s(r.text, false)) return *t;
       return r.text;
@@ -1062,7 +1194,7 @@ std::string renderGoal(const RandomProgram& p, const Goal& g, const Subst& s) {
 
 std::string render(const RandomProgram& p, const std::string* topOverride) {
   std::ostringstream o;
-  o << "; generated by gapps-gen (random kind)\n(declare-inputs";
+  o << "; generated by gapps-gen (" << (p.states.empty() ? "random" : "state") << " kind)\n(declare-inputs";
   for (const InputSpec& in : p.inputs) o << "\n  (" << in.name << " " << typeText(in.type, in.width, in.isSigned) << ")";
   o << ")\n(declare-action-vector";
   for (const FieldSpec& f : p.fields) {
@@ -1075,6 +1207,15 @@ std::string render(const RandomProgram& p, const std::string* topOverride) {
     o << ")";
   }
   o << ")\n";
+  if (!p.states.empty()) {
+    o << "(declare-state";
+    for (const StateSpec& s : p.states) {
+      o << "\n  (" << s.name << " " << typeText(s.type, s.width, s.isSigned);
+      if (s.writeInit) o << " :init " << (s.type == Type::Bool ? (s.init ? "true" : "false") : std::to_string(s.init));
+      o << ")  ; " << s.kind;
+    }
+    o << "\n)\n";
+  }
   for (const auto& c : p.consts) o << "(defconst " << c.first << " " << c.second << ")\n";
   for (const RexFamily& f : p.families)
     for (const RexHead& h : f.heads) {
@@ -1106,6 +1247,7 @@ std::string render(const RandomProgram& p, const std::string* topOverride) {
       o << head(r.heads[0]);
     o << "\n  " << renderGoal(p, *r.body, kNoSubst) << ")\n";
   }
+  for (const StateSpec& s : p.states) o << "(defnext " << s.name << " " << renderRex(p, *s.next, kNoSubst) << ")\n";
   o << "(top-goal " << (topOverride ? *topOverride : renderGoal(p, *p.top, kNoSubst)) << ")\n";
   return o.str();
 }
@@ -1249,6 +1391,7 @@ std::string generate(const Options& opts) {
     case Kind::Factor: return randomFactor(opts.seed, opts.size);
     case Kind::BenchFactor: return benchFactor(opts.seed, opts.size);
     case Kind::BenchMerge: return benchMerge(opts.seed, opts.size);
+    case Kind::State: return render(generateRandomState(opts.seed, opts.size));
   }
   return "";
 }

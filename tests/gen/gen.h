@@ -6,6 +6,12 @@
 //     inputs and 1-3 fields, using every goal form. Besides its text, it is
 //     returned as a model (RandomProgram) so that a test can interpret the
 //     goals itself, independently of the compiler;
+//   - Kind::State: a random program as above with state (LANGUAGE.md,
+//     "State"): one to three registers, each a timer, a latch, a counter, an
+//     efference copy of a field or a general expression, read by the goals,
+//     defrex and merge bodies like inputs, and a defnext each that may read
+//     the action fields (directly, never through a defrex); the property test
+//     runs it as sequences of steps;
 //   - Kind::BenchRules / BenchDeep / BenchWide: large programs whose reduced
 //     size grows linearly with `size` (about `size` pairs): many rules, deep
 //     chains of rule applications, wide conjunctions.
@@ -37,9 +43,10 @@
 
 namespace gapps::gen {
 
-enum class Kind { Random, BenchRules, BenchDeep, BenchWide, Factor, BenchFactor, BenchMerge };
+enum class Kind { Random, BenchRules, BenchDeep, BenchWide, Factor, BenchFactor, BenchMerge, State };
 
-// "random", "bench-rules", "bench-deep", "bench-wide", "factor", "bench-factor", "bench-merge"; nullopt if unknown.
+// "random", "bench-rules", "bench-deep", "bench-wide", "factor", "bench-factor", "bench-merge", "state";
+// nullopt if unknown.
 std::optional<Kind> parseKind(const std::string& s);
 
 struct Options {
@@ -86,6 +93,8 @@ struct Rex {
     Var,      // text: a compile-time variable of sort num (stands for its integer)
     Op,       // text: the operator; args; shift for shl/shr
     Call,     // index: the defrex family; callArgs
+    State,    // index into states (its current value); text: its name
+    Field,    // index into fields: the action as stored this step (defnext bodies only); text: its name
   } kind = IntLit;
   int64_t ival = 0;
   bool bang = false;
@@ -168,9 +177,22 @@ struct FieldSpec {
   std::vector<int64_t> preferred;    // Int: the constants `do` mostly gives it
 };
 
+// A register (Kind::State): its type (Bool or Int), :init, and defnext.
+struct StateSpec {
+  std::string name;
+  Type type = Type::Int;
+  int width = 4;
+  bool isSigned = false;
+  int64_t init = 0;
+  bool writeInit = false;  // emit :init
+  std::string kind;        // timer, latch, counter, copy or expression (for the test's counts)
+  RexP next;
+};
+
 struct RandomProgram {
   std::vector<InputSpec> inputs;
   std::vector<FieldSpec> fields;
+  std::vector<StateSpec> states;  // Kind::State only
   std::vector<std::pair<std::string, int64_t>> consts;
   std::vector<RexFamily> families;
   std::vector<Rule> rules;      // single and conjunctive heads, in source order
@@ -184,6 +206,8 @@ extern const std::vector<std::string> kObjs;
 extern const std::vector<int64_t> kNums;
 
 RandomProgram generateRandom(uint64_t seed, int size);
+// Kind::State's program: the random kind with registers.
+RandomProgram generateRandomState(uint64_t seed, int size);
 
 // Text of a random program; with `topOverride`, that goal text replaces the top goal.
 std::string render(const RandomProgram& p, const std::string* topOverride = nullptr);

@@ -1,4 +1,6 @@
-// Property test of the paper's correctness theorem (§2.1-2.2), on random programs.
+// Property test of the paper's correctness theorem (§2.1-2.2), on random programs,
+// and of state (LANGUAGE.md, "State"): random programs with state as sequences
+// of steps (StepSequencesAgreeWithTheModel, below).
 //
 // For random small programs (tests/gen, kind random) and random input vectors:
 //   (a) the action the evaluator chooses leads to the top goal, by the leads-to
@@ -125,6 +127,21 @@ public:
     return leads(*p_.top, Scope{});
   }
 
+  // The states' next values: each defnext on values, over the inputs and
+  // current states (`leaves`) and the action as stored, wrapped into its
+  // state's type; every defnext reads the current values (LANGUAGE.md).
+  std::vector<i128> nextState(const std::vector<i128>& leaves, const std::vector<i128>& action) {
+    in_ = &leaves;
+    act_ = &action;
+    std::vector<i128> out;
+    for (const gen::StateSpec& s : p_.states) {
+      const i128 v = rex(*s.next, Scope{}).v;
+      out.push_back(s.type == gen::Type::Bool ? (v != 0) : wrap(v, s.width, s.isSigned));
+    }
+    act_ = nullptr;
+    return out;
+  }
+
   int domCompiles() const { return static_cast<int>(dom_.size()); }
   int prioDecisions() const { return prioDecisions_; }
 
@@ -144,6 +161,23 @@ private:
         out.v = (*in_)[static_cast<size_t>(r.index)];
         const gen::InputSpec& spec = p_.inputs[static_cast<size_t>(r.index)];
         if (spec.type == gen::Type::Int && !spec.isSigned) out.uintWidth = spec.width;
+        return out;
+      }
+      case gen::Rex::State: {  // the vector: the inputs, then the states' current values
+        out.v = (*in_)[p_.inputs.size() + static_cast<size_t>(r.index)];
+        const gen::StateSpec& spec = p_.states[static_cast<size_t>(r.index)];
+        if (spec.type == gen::Type::Int && !spec.isSigned) out.uintWidth = spec.width;  // as of an input
+        return out;
+      }
+      case gen::Rex::Field: {  // a defnext's: the action as stored this step
+        const size_t f = static_cast<size_t>(r.index);
+        if (!act_) throw Failure("interpreter: a field read outside a defnext");
+        if (p_.fields[f].type == gen::Type::Str) {
+          out.isStr = true;
+          out.s = prog_.stringTables[f][static_cast<size_t>((*act_)[f])];
+          return out;
+        }
+        out.v = (*act_)[f];
         return out;
       }
       case gen::Rex::Const:
@@ -667,8 +701,8 @@ public:
     i128 v;
     if (n.op == Op::Const) {
       v = n.value;
-    } else if (n.op == Op::Input) {
-      v = in_[static_cast<size_t>(n.value)];
+    } else if (n.op == Op::Input || n.op == Op::State) {  // the inputs, then the states
+      v = in_[static_cast<size_t>(n.op == Op::State ? dag_.inputCount() + n.value : n.value)];
     } else if (n.op == Op::Mux) {
       v = value(n.args[0]) ? value(n.args[1]) : value(n.args[2]);
     } else {
@@ -730,10 +764,87 @@ std::string inputText(const gen::RandomProgram& p, const std::vector<i128>& in) 
   return s;
 }
 
+// The checks (a), (b) and (c) of the banner for one vector `in` (the inputs,
+// then any states) and the evaluator's result r on it; throws Failure.
+struct Counts {
+  int chosenChecked = 0, allPairsChecked = 0;
+};
+void checkVector(const gen::RandomProgram& model, const Program& prog, Interp& interp, bool prio,
+                 const std::vector<i128>& in, const EvalResult& r, Counts& counts) {
+  // (b) error, pair and outputs by a direct walk of the DAG.
+  DagWalk walk(prog.dag, in);
+  int first = -1;
+  std::vector<size_t> truePairs;
+  for (size_t q = 0; q < prog.pairs.size(); ++q)
+    if (walk.value(prog.pairs[q].cond)) {
+      if (first < 0) first = static_cast<int>(q);
+      truePairs.push_back(q);
+    }
+  // A pair's action as stored values; ⊥ as the field's default, or kBottom if `partial`.
+  auto actionOf = [&](int q, bool partial = false) {
+    std::vector<i128> a;
+    for (size_t f = 0; f < model.fields.size(); ++f) {
+      const gen::FieldSpec& fs = model.fields[f];
+      NodeId n = q < 0 ? kNoNode : prog.pairs[static_cast<size_t>(q)].action[f];
+      if (n == kNoNode) {
+        a.push_back(partial ? Interp::kBottom : fs.type == gen::Type::Str ? 0 : (fs.writeDefault ? fs.dflt : 0));
+        continue;
+      }
+      i128 v = walk.value(n);
+      if (fs.type == gen::Type::Int) v = wrap(v, fs.width, fs.isSigned);
+      if (fs.type == gen::Type::Str) v = prog.stringIndex(f, prog.dag.stringOf(v));
+      a.push_back(v);
+    }
+    return a;
+  };
+  std::vector<i128> expect = actionOf(first);
+  if (r.error != (first < 0) || r.pair != first || r.fields != expect) {
+    std::ostringstream m;
+    m << "evaluator disagrees with the DAG: error=" << r.error << " pair=" << r.pair << ", expected error="
+      << (first < 0) << " pair=" << first << "; fields";
+    for (size_t f = 0; f < expect.size(); ++f) m << " " << str(r.fields[f]) << "/" << str(expect[f]);
+    throw Failure(m.str());
+  }
+  // (c) the true pairs offer what the concrete semantics offers: the chosen
+  // pair's action is one of those actions, none exactly when `error`; without
+  // prio (whose dropped guards leave later pairs true), the true pairs' actions
+  // are exactly those actions, with multiplicity.
+  std::vector<Interp::Act> offered = interp.offersTop(in);
+  std::vector<std::vector<i128>> want;
+  for (const Interp::Act& a : offered) want.push_back(interp.storedAct(a));
+  if (r.error != want.empty())
+    throw Failure("error=" + std::string(r.error ? "true" : "false") + " but the concrete semantics offers " +
+                  std::to_string(want.size()) + " actions");
+  if (!r.error && std::find(want.begin(), want.end(), actionOf(first, true)) == want.end())
+    throw Failure("the chosen action (pair " + std::to_string(first) + ") is not one the concrete semantics offers");
+  if (!prio) {
+    std::vector<std::vector<i128>> got;
+    for (size_t q : truePairs) got.push_back(actionOf(static_cast<int>(q), true));
+    std::sort(got.begin(), got.end());
+    std::sort(want.begin(), want.end());
+    if (got != want)
+      throw Failure(std::to_string(got.size()) + " true pairs, but the concrete semantics offers " +
+                    std::to_string(want.size()) + " actions (or other ones)");
+  }
+  // (a) the chosen action leads to the top goal; without prio, every true pair's does.
+  if (!r.error) {
+    ++counts.chosenChecked;
+    if (!interp.leadsTop(in, r.fields))
+      throw Failure("the chosen action (pair " + std::to_string(r.pair) + ") does not lead to the top goal");
+    if (!prio)
+      for (size_t q : truePairs) {
+        ++counts.allPairsChecked;
+        if (!interp.leadsTop(in, actionOf(static_cast<int>(q))))
+          throw Failure("pair " + std::to_string(q) + " is true but its action does not lead to the top goal");
+      }
+  }
+}
+
 TEST(Property, ChosenActionLeadsToTopGoalAndErrorIsExact) {
   const int programs = envInt("GAPPS_PROPERTY_PROGRAMS", kDefaultPrograms);
   const int firstSeed = envInt("GAPPS_PROPERTY_SEED", 1);
-  int evaluations = 0, chosenChecked = 0, allPairsChecked = 0, failures = 0, nonEmpty = 0, prioDecisions = 0, factoredPrograms = 0;
+  int evaluations = 0, failures = 0, nonEmpty = 0, prioDecisions = 0, factoredPrograms = 0;
+  Counts counts;
   int ran = 0;
   for (int i = 0; i < programs && failures < 5; ++i, ++ran) {
     const uint64_t seed = static_cast<uint64_t>(firstSeed + i);
@@ -770,73 +881,7 @@ TEST(Property, ChosenActionLeadsToTopGoalAndErrorIsExact) {
       std::ostringstream ctx;
       ctx << where << ", inputs" << inputText(model, in) << "\n";
       try {
-        // (b) error, pair and outputs by a direct walk of the DAG.
-        DagWalk walk(prog.dag, in);
-        int first = -1;
-        std::vector<size_t> truePairs;
-        for (size_t q = 0; q < prog.pairs.size(); ++q)
-          if (walk.value(prog.pairs[q].cond)) {
-            if (first < 0) first = static_cast<int>(q);
-            truePairs.push_back(q);
-          }
-        // A pair's action as stored values; ⊥ as the field's default, or kBottom if `partial`.
-        auto actionOf = [&](int q, bool partial = false) {
-          std::vector<i128> a;
-          for (size_t f = 0; f < model.fields.size(); ++f) {
-            const gen::FieldSpec& fs = model.fields[f];
-            NodeId n = q < 0 ? kNoNode : prog.pairs[static_cast<size_t>(q)].action[f];
-            if (n == kNoNode) {
-              a.push_back(partial ? Interp::kBottom : fs.type == gen::Type::Str ? 0 : (fs.writeDefault ? fs.dflt : 0));
-              continue;
-            }
-            i128 v = walk.value(n);
-            if (fs.type == gen::Type::Int) v = wrap(v, fs.width, fs.isSigned);
-            if (fs.type == gen::Type::Str) v = prog.stringIndex(f, prog.dag.stringOf(v));
-            a.push_back(v);
-          }
-          return a;
-        };
-        std::vector<i128> expect = actionOf(first);
-        if (r.error != (first < 0) || r.pair != first || r.fields != expect) {
-          std::ostringstream m;
-          m << "evaluator disagrees with the DAG: error=" << r.error << " pair=" << r.pair << ", expected error="
-            << (first < 0) << " pair=" << first << "; fields";
-          for (size_t f = 0; f < expect.size(); ++f) m << " " << str(r.fields[f]) << "/" << str(expect[f]);
-          throw Failure(m.str());
-        }
-        // (c) the true pairs offer what the concrete semantics offers: the chosen
-        // pair's action is one of those actions, none exactly when `error`; without
-        // prio (whose dropped guards leave later pairs true), the true pairs' actions
-        // are exactly those actions, with multiplicity.
-        std::vector<Interp::Act> offered = interp.offersTop(in);
-        std::vector<std::vector<i128>> want;
-        for (const Interp::Act& a : offered) want.push_back(interp.storedAct(a));
-        if (r.error != want.empty())
-          throw Failure("error=" + std::string(r.error ? "true" : "false") + " but the concrete semantics offers " +
-                        std::to_string(want.size()) + " actions");
-        if (!r.error && std::find(want.begin(), want.end(), actionOf(first, true)) == want.end())
-          throw Failure("the chosen action (pair " + std::to_string(first) + ") is not one the concrete semantics offers");
-        if (!prio) {
-          std::vector<std::vector<i128>> got;
-          for (size_t q : truePairs) got.push_back(actionOf(static_cast<int>(q), true));
-          std::sort(got.begin(), got.end());
-          std::sort(want.begin(), want.end());
-          if (got != want)
-            throw Failure(std::to_string(got.size()) + " true pairs, but the concrete semantics offers " +
-                          std::to_string(want.size()) + " actions (or other ones)");
-        }
-        // (a) the chosen action leads to the top goal; without prio, every true pair's does.
-        if (!r.error) {
-          ++chosenChecked;
-          if (!interp.leadsTop(in, r.fields))
-            throw Failure("the chosen action (pair " + std::to_string(r.pair) + ") does not lead to the top goal");
-          if (!prio)
-            for (size_t q : truePairs) {
-              ++allPairsChecked;
-              if (!interp.leadsTop(in, actionOf(static_cast<int>(q))))
-                throw Failure("pair " + std::to_string(q) + " is true but its action does not lead to the top goal");
-            }
-        }
+        checkVector(model, prog, interp, prio, in, r, counts);
       } catch (const Failure& e) {
         ++failures;
         ADD_FAILURE() << ctx.str() << e.what() << "\n" << text << "\n" << printProgram(prog, c->sources);
@@ -846,16 +891,127 @@ TEST(Property, ChosenActionLeadsToTopGoalAndErrorIsExact) {
   }
   // The test must not pass vacuously: most programs have pairs, and many inputs choose one.
   EXPECT_GE(nonEmpty * 10, ran * 7) << "too many random programs reduce to nothing";
-  EXPECT_GE(chosenChecked * 4, evaluations) << "too few inputs choose a pair: " << chosenChecked << "/" << evaluations;
+  EXPECT_GE(counts.chosenChecked * 4, evaluations)
+      << "too few inputs choose a pair: " << counts.chosenChecked << "/" << evaluations;
   EXPECT_GT(prioDecisions, 0);
   // About 1 in 125 random programs keeps a product (tests/unit/factor_test.cpp
   // has programs made for it): the Release run's 1,000 must have some.
   if (ran >= 1000) {
     EXPECT_GT(factoredPrograms, 0) << "no random program kept a product: the tree goes unchecked";
   }
-  std::cout << "[property] " << ran << " programs (" << factoredPrograms << " factored), " << evaluations << " evaluations, " << chosenChecked
-            << " chosen actions and " << allPairsChecked << " further true pairs checked, " << prioDecisions
-            << " prio decisions\n";
+  std::cout << "[property] " << ran << " programs (" << factoredPrograms << " factored), " << evaluations
+            << " evaluations, " << counts.chosenChecked << " chosen actions and " << counts.allPairsChecked
+            << " further true pairs checked, " << prioDecisions << " prio decisions\n";
+}
+
+// Random programs with state (gapps-gen --kind state: timers, latches,
+// counters, efference copies of fields, general expressions) run as sequences
+// of steps from reset. At every step: (a), (b) and (c) above at the step's
+// state (the interpreter reads a state as the generator's model says, from
+// the vector after the inputs); then (d) the next state is computed again
+// from the model, each defnext interpreted on values over the inputs, the
+// current states and the action as stored, wrapped into its state's type, and
+// must be the evaluator's, by run() and by step(); the sequence goes on from
+// it. Inputs are held for several steps at times, so that timers run out and
+// latches hold. GAPPS_PROPERTY_STATE_PROGRAMS=N overrides the number of programs
+// (program i: gapps-gen --kind state --seed SEED+i --size 1+i%5).
+TEST(Property, StepSequencesAgreeWithTheModel) {
+#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
+  constexpr int kDefault = 30;
+#else
+  constexpr int kDefault = 300;
+#endif
+  constexpr int kSteps = 60;
+  const int programs = envInt("GAPPS_PROPERTY_STATE_PROGRAMS", kDefault);
+  const int firstSeed = envInt("GAPPS_PROPERTY_SEED", 1);
+  int failures = 0, steps = 0, moved = 0, withDefaults = 0, held = 0, factored = 0;
+  std::map<std::string, int> kinds;
+  Counts counts;
+  for (int i = 0; i < programs && failures < 5; ++i) {
+    const uint64_t seed = static_cast<uint64_t>(firstSeed + i);
+    const int size = 1 + i % 5;
+    gen::RandomProgram model = gen::generateRandomState(seed, size);
+    const std::string text = gen::render(model);
+    const std::string where =
+        "program: gapps-gen --kind state --seed " + std::to_string(seed) + " --size " + std::to_string(size);
+    auto c = compileText("random.gapps", text, {});
+    if (!c->ok()) {
+      ADD_FAILURE() << where << " does not compile:\n" << c->diags.render() << "\n" << text;
+      ++failures;
+      continue;
+    }
+    ASSERT_EQ(c->program->states().size(), model.states.size()) << where;
+    Program listed;
+    if (c->program->factored()) {
+      std::string why;
+      ASSERT_TRUE(flattenProgram(*c->program, 1u << 20, &listed, &why)) << where << ": " << why;
+      ++factored;
+    }
+    const Program& prog = c->program->factored() ? listed : *c->program;
+    for (const gen::StateSpec& st : model.states) ++kinds[st.kind];
+    Evaluator ev(*c->program), stepper(*c->program);
+    Interp interp(model, prog);
+    const bool prio = hasPrio(*model.top) || std::any_of(model.rules.begin(), model.rules.end(),
+                                                         [](const gen::Rule& r) { return hasPrio(*r.body); });
+    // Reset: every state at its :init, by the model.
+    std::vector<i128> state, stepState;
+    for (const gen::StateSpec& st : model.states) state.push_back(st.writeInit ? st.init : 0);
+    stepState = stepper.initialState();
+    if (stepState != state) {
+      ADD_FAILURE() << where << ": the evaluator's reset state is not the :init values";
+      ++failures;
+      continue;
+    }
+    uint64_t rs = seed * 104729;
+    std::vector<i128> inputs = randomInputs(model, rs);
+    for (int k = 0; k < kSteps && failures < 5; ++k, ++steps) {
+      if (k > 0 && mix(rs++) % 2 == 0)
+        inputs = randomInputs(model, rs);
+      else
+        held += k > 0;
+      std::vector<i128> leaves = inputs;
+      leaves.insert(leaves.end(), state.begin(), state.end());
+      const EvalResult r = ev.run(leaves);
+      std::ostringstream ctx;
+      ctx << where << ", step " << k << " from reset, inputs" << inputText(model, inputs) << ", states";
+      for (size_t s = 0; s < state.size(); ++s) ctx << " " << model.states[s].name << "=" << str(state[s]);
+      ctx << "\n";
+      try {
+        checkVector(model, prog, interp, prio, leaves, r, counts);
+        // (d) the next state, from the model.
+        const std::vector<i128> want = interp.nextState(leaves, r.fields);
+        if (r.next != want) {
+          std::ostringstream m;
+          m << "next state: the evaluator gives";
+          for (i128 v : r.next) m << " " << str(v);
+          m << ", the model";
+          for (i128 v : want) m << " " << str(v);
+          throw Failure(m.str());
+        }
+        EvalResult rs2;
+        stepper.step(inputs, stepState, rs2);
+        if (rs2.fields != r.fields || stepState != want) throw Failure("step() and run() disagree");
+        withDefaults += r.error;
+        moved += want != state;
+        state = want;
+      } catch (const Failure& e) {
+        ++failures;
+        ADD_FAILURE() << ctx.str() << e.what() << "\n" << text << "\n" << printProgram(*c->program, c->sources);
+      }
+    }
+  }
+  // Not vacuous: the states move on most sequences, every kind of register
+  // is generated, and many steps choose a pair.
+  EXPECT_GE(moved * 5, steps) << "the states rarely change: " << moved << " of " << steps << " steps";
+  for (const char* k : {"timer", "latch", "counter", "copy", "expression"}) {
+    EXPECT_GT(kinds[k], 0) << "no " << k << " state generated";
+  }
+  EXPECT_GE(counts.chosenChecked * 4, steps) << counts.chosenChecked << " of " << steps << " steps choose a pair";
+  std::cout << "[property] " << programs << " programs with state (" << factored << " factored), " << steps
+            << " steps (" << held << " with the inputs held, " << moved << " moving the state, " << withDefaults
+            << " with error=1), registers:";
+  for (const auto& [k, n] : kinds) std::cout << " " << n << " " << k;
+  std::cout << "\n";
 }
 
 // The generator is deterministic per seed (the benchmark and reproductions rely on it).
@@ -863,6 +1019,7 @@ TEST(Property, GeneratorIsDeterministic) {
   for (uint64_t s = 1; s <= 20; ++s) {
     EXPECT_EQ(gen::generate({s, 4, gen::Kind::Random}), gen::generate({s, 4, gen::Kind::Random}));
     EXPECT_EQ(gen::generate({s, 200, gen::Kind::BenchWide}), gen::generate({s, 200, gen::Kind::BenchWide}));
+    EXPECT_EQ(gen::generate({s, 4, gen::Kind::State}), gen::generate({s, 4, gen::Kind::State}));
   }
   EXPECT_NE(gen::generate({1, 4, gen::Kind::Random}), gen::generate({2, 4, gen::Kind::Random}));
 }

@@ -313,6 +313,7 @@ TEST(VerilogEmit, PortListsMatchTheManifest) {
     if (entry.path().extension() != ".gapps") continue;
     auto c = compileFile(entry.path().string(), {});
     ASSERT_TRUE(c->ok()) << c->diags.render();
+    if (c->program->hasState()) continue;  // not lowered to Verilog until the state-register backend
     EmitResult r = emit(*c);
     ASSERT_TRUE(r.ok()) << entry.path();
     auto j = nlohmann::json::parse(r.manifest);
@@ -623,6 +624,7 @@ TEST_F(VerilogSim, Examples) {
   for (const auto& entry : fs::directory_iterator(std::string(GAPPS_SOURCE_DIR) + "/rules")) {
     if (entry.path().extension() != ".gapps") continue;
     auto c = compileFile(entry.path().string(), {});
+    if (c->ok() && c->program->hasState()) continue;  // not lowered to Verilog until the state-register backend
     coSimulate(*c, entry.path().stem().string());
   }
 }
