@@ -14,6 +14,7 @@
 #include "analysis/optimize.h"
 #include "ir/eval.h"
 #include "ir/flatten.h"
+#include "gen.h"
 #include "pipeline/pipeline.h"
 #include "test_util.h"
 
@@ -459,6 +460,61 @@ TEST(StateCheck, APairNoReachableStepChooses) {
   r = checkProgram(*d->program, o);
   EXPECT_EQ(r.pairs[0].status, PairStatus::Unknown);
   EXPECT_EQ(r.deadCount(), 0u);
+}
+
+// Random programs with state (gapps-gen --kind state): what check says over
+// the reachable states holds on random step sequences from reset: complete,
+// then no step errs; a pair no reachable step chooses is never chosen; a step
+// that errs means check did not prove completeness. Its models replay (no
+// internal error).
+TEST(StateCheck, RandomProgramsAgreeWithStepSequences) {
+#if defined(__SANITIZE_ADDRESS__) || !defined(NDEBUG)
+  constexpr int kPrograms = 12;
+#else
+  constexpr int kPrograms = 40;
+#endif
+  std::mt19937_64 rng(77);
+  int proven = 0, refuted = 0, unreached = 0, steps = 0;
+  for (int i = 0; i < kPrograms; ++i) {
+    const uint64_t seed = 500 + static_cast<uint64_t>(i);
+    auto c = compile(gen::generate({seed, 1 + i % 4, gen::Kind::State}));
+    ASSERT_TRUE(c->ok()) << seed << "\n" << c->diags.render();
+    const Program& p = *c->program;
+    SCOPED_TRACE("gapps-gen --kind state --seed " + std::to_string(seed) + " --size " + std::to_string(1 + i % 4));
+    CheckOptions o;
+    o.depth = 8;
+    o.timeoutMs = 5000;
+    CheckResult r = checkProgram(p, o);
+    EXPECT_TRUE(r.internalErrors.empty()) << r.internalErrors[0];
+    proven += r.complete == Verdict::Holds;
+    refuted += r.complete == Verdict::Fails;
+    for (const PairCheck& pc : r.pairs) unreached += pc.status == PairStatus::Unreached;
+    Evaluator ev(p);
+    for (int seq = 0; seq < 20; ++seq) {
+      std::vector<i128> state = ev.initialState();
+      std::vector<i128> in = gapps::testing::randomInputs(p, rng);
+      in.resize(p.inputs().size());
+      for (int k = 0; k < 40; ++k, ++steps) {
+        if (rng() % 3 == 0) {
+          in = gapps::testing::randomInputs(p, rng);
+          in.resize(p.inputs().size());
+        }
+        EvalResult er;
+        ev.step(in, state, er);
+        if (er.error) {
+          ASSERT_NE(r.complete, Verdict::Holds) << "check proved it complete, but step " << k << " errs";
+        }
+        for (uint32_t j : er.chosen) {
+          ASSERT_NE(r.pairs[j].status, PairStatus::Unreached) << "pair " << j << " chosen at step " << k;
+          ASSERT_NE(r.pairs[j].status, PairStatus::Unsat) << j;
+        }
+      }
+    }
+  }
+  EXPECT_GT(proven, 0);
+  EXPECT_GT(refuted, 0);
+  std::cout << "[state check] " << kPrograms << " programs: " << proven << " proven, " << refuted << " refuted, "
+            << unreached << " pairs no reachable step chooses; " << steps << " steps simulated\n";
 }
 
 // A program without state is decided as it always was: no reach analysis.
