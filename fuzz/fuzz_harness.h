@@ -72,12 +72,15 @@ inline int runOne(const uint8_t* data, size_t size) {
   const Program& p = *c->program;
   (void)printProgram(p, c->sources);
   // Input vectors: all zero, all at their minimum, all at their maximum, and a
-  // mix chosen by the bytes of the input.
+  // mix chosen by the bytes of the input; the states after the inputs, alike.
   Evaluator ev(p);
+  std::vector<ValueType> leaves;
+  for (const InputDecl& d : p.inputs()) leaves.push_back(d.type.valueType());
+  for (const StateDecl& d : p.states()) leaves.push_back(d.type.valueType());
   for (int v = 0; v < 4; ++v) {
     std::vector<i128> in;
-    for (size_t i = 0; i < p.inputs().size(); ++i) {
-      ValueType t = p.inputs()[i].type.valueType();
+    for (size_t i = 0; i < leaves.size(); ++i) {
+      const ValueType& t = leaves[i];
       i128 x = v == 0 ? (t.lo <= 0 && 0 <= t.hi ? 0 : t.lo) : v == 1 ? t.lo : t.hi;
       if (v == 3) x = (data[i % size] & 1) ? t.hi : t.lo;
       in.push_back(x);
@@ -99,6 +102,11 @@ inline int runOne(const uint8_t* data, size_t size) {
                                           : x >= ft.valueType().lo && x <= ft.valueType().hi;
       if (!inType) fail("a field value outside its type", p.fields()[f].name);
       (void)ev.format(f, x);
+    }
+    if (r.next.size() != p.states().size()) fail("a next value missing", "");
+    for (size_t s = 0; s < r.next.size(); ++s) {
+      const ValueType t = p.states()[s].type.valueType();
+      if (r.next[s] < t.lo || r.next[s] > t.hi) fail("a next state outside its type", p.states()[s].name);
     }
   }
   return 0;

@@ -45,18 +45,9 @@ namespace {
 constexpr size_t kMinimize = 16;
 constexpr size_t kExplain = 200;
 
-// A query's answer, counting unknowns; a solver exception (a resource limit
-// the solver raises instead of answering) is an unknown too.
+// A query's answer, counting it and the unknowns (checkCounted, smt.h).
 z3::check_result ask(z3::solver& s, const z3::expr_vector& assumptions, CheckResult& r) {
-  ++r.queries;
-  z3::check_result a;
-  try {
-    a = s.check(assumptions);
-  } catch (const z3::exception&) {
-    a = z3::unknown;
-  }
-  if (a == z3::unknown) ++r.unknowns;
-  return a;
+  return checkCounted(s, assumptions, r.queries, r.unknowns);
 }
 
 std::string shorten(std::string s, size_t n = 100) {

@@ -26,15 +26,7 @@ namespace gapps {
 namespace {
 
 z3::check_result ask(z3::solver& s, const z3::expr_vector& as, OptimizeReport& r) {
-  ++r.queries;
-  z3::check_result a;
-  try {
-    a = s.check(as);
-  } catch (const z3::exception&) {
-    a = z3::unknown;
-  }
-  if (a == z3::unknown) ++r.unknowns;
-  return a;
+  return checkCounted(s, as, r.queries, r.unknowns);
 }
 
 }  // namespace

@@ -152,16 +152,15 @@ private:
   }
   z3::expr lit(const std::string& name) { return ctx_.bool_const(name.c_str()); }
 
-  z3::check_result ask(z3::solver& s, const z3::expr_vector& as) {
-    ++queries_;
-    z3::check_result a;
-    try {
-      a = s.check(as);
-    } catch (const z3::exception&) {
-      a = z3::unknown;
-    }
-    if (a == z3::unknown) ++r_.unknowns;
-    return a;
+  z3::check_result ask(z3::solver& s, const z3::expr_vector& as) { return checkCounted(s, as, queries_, r_.unknowns); }
+  // Can `bad` hold at the last frame of the base unrolling? Asked under a
+  // fresh literal `name`, so that the solver keeps nothing of the question.
+  z3::check_result askBase(const std::string& name, const z3::expr& bad) {
+    z3::expr l = lit(name);
+    bs_.add(z3::implies(l, bad));
+    z3::expr_vector as(ctx_);
+    as.push_back(l);
+    return ask(bs_, as);
   }
 
   // The model's steps 0 .. k of the base unrolling: each step's inputs and state.
@@ -190,11 +189,7 @@ private:
 
   void baseError(size_t k) {
     Frame& f = base_.at(k);
-    z3::expr e = lit(fmt::format("e!{}", k));
-    bs_.add(z3::implies(e, *f.error));
-    z3::expr_vector as(ctx_);
-    as.push_back(e);
-    const z3::check_result a = ask(bs_, as);
+    const z3::check_result a = askBase(fmt::format("e!{}", k), *f.error);
     if (a == z3::unknown) {
       errBase_ = false;
       r_.reach.outOfTime = true;
@@ -223,11 +218,7 @@ private:
       for (size_t j = 0; j < pending_.size(); ++j)
         if (pending_[j]) any.push_back(chosen[j]);
       if (any.empty()) return;
-      z3::expr w = lit(fmt::format("w!{}.{}", k, round));
-      bs_.add(z3::implies(w, z3::mk_or(any)));
-      z3::expr_vector as(ctx_);
-      as.push_back(w);
-      const z3::check_result a = ask(bs_, as);
+      const z3::check_result a = askBase(fmt::format("w!{}.{}", k, round), z3::mk_or(any));
       if (a == z3::unknown) {
         pairBase_ = false;
         r_.reach.outOfTime = true;

@@ -9,6 +9,18 @@ namespace gapps {
 
 int reprWidth(const ValueType& t) { return std::max(1, signedWidth(t.lo, t.hi)); }
 
+z3::check_result checkCounted(z3::solver& s, const z3::expr_vector& assumptions, int& queries, int& unknowns) {
+  ++queries;
+  z3::check_result a;
+  try {
+    a = s.check(assumptions);
+  } catch (const z3::exception&) {
+    a = z3::unknown;
+  }
+  if (a == z3::unknown) ++unknowns;
+  return a;
+}
+
 z3::expr resizeBv(const z3::expr& e, int from, int to) {
   if (to > from) return z3::sext(e, static_cast<unsigned>(to - from));
   if (to < from) return e.extract(static_cast<unsigned>(to - 1), 0);

@@ -88,6 +88,11 @@ private:
   std::vector<std::optional<z3::expr>> memo_;  // grows with the DAG (optimize adds nodes)
 };
 
+// s.check(assumptions), counting the query, and the answer if it is unknown;
+// a solver exception (a resource limit it raises instead of answering) is an
+// unknown too. Every analysis asks through it.
+z3::check_result checkCounted(z3::solver& s, const z3::expr_vector& assumptions, int& queries, int& unknowns);
+
 // Sign-extends or truncates a bit-vector of `from` bits to `to` bits.
 z3::expr resizeBv(const z3::expr& e, int from, int to);
 

@@ -140,6 +140,15 @@ const char* kindText(VType k) { return k == VType::Bool ? "bool" : k == VType::S
 
 }  // namespace
 
+void Finisher::warnStore(const Term* r, const ValueType& vt, const char* value, const char* into,
+                         const std::string& name, const TypeSpec& type) {
+  diags_.report({Severity::Warning, r->loc,
+                 fmt::format("{} '{}' in [{}, {}] does not fit {} '{}' of type {}: it is stored modulo 2^{}", value,
+                             texts_.shortText(r), toString(vt.lo), toString(vt.hi), into, name, type.str(),
+                             type.width),
+                 {}, fmt::format("a value that does not fit its {}", into), true, vt.lo, vt.hi});
+}
+
 NodeId Finisher::lowerAction(const Term* t, Env env, size_t field) {
   const FieldDecl& f = mod_.fields[field];
   const Term* r = terms_.resolve(t, env);
@@ -160,12 +169,7 @@ NodeId Finisher::lowerAction(const Term* t, Env env, size_t field) {
     // (a memoized goal's action, a cross product's copies) is formatted once,
     // not once per pair only for the engine to drop the duplicate.
     if ((vt.lo < ft.lo || vt.hi > ft.hi) && fitWarned_.insert({r, field}).second)
-      diags_.report({Severity::Warning, r->loc,
-                     fmt::format("the value '{}' in [{}, {}] does not fit field '{}' of type {}: it is "
-                                 "stored modulo 2^{}",
-                                 texts_.shortText(r), toString(vt.lo), toString(vt.hi), f.name, f.type.str(),
-                                 f.type.width),
-                     {}, "a value that does not fit its field", true, vt.lo, vt.hi});
+      warnStore(r, vt, "the value", "field", f.name, f.type);
   }
   return n;
 }
@@ -398,12 +402,7 @@ void Finisher::finishStates() {
     }
     const ValueType st = sd.type.valueType();
     if (vt.kind == VType::Int && (vt.lo < st.lo || vt.hi > st.hi))
-      diags_.report({Severity::Warning, r->loc,
-                     fmt::format("the next value '{}' in [{}, {}] does not fit state '{}' of type {}: it is "
-                                 "stored modulo 2^{}",
-                                 texts_.shortText(r), toString(vt.lo), toString(vt.hi), sd.name, sd.type.str(),
-                                 sd.type.width),
-                     {}, "a value that does not fit its state", true, vt.lo, vt.hi});
+      warnStore(r, vt, "the next value", "state", sd.name, sd.type);
     prog_.next[s] = n;
   }
 }

@@ -100,6 +100,10 @@ private:
   // next-state mode (a string field's table is known by then); a value that
   // does not fit the state warned of as at a field's store.
   void finishStates();
+  // The warning of a store that wraps: `value` (the value, the next value)
+  // r in [vt.lo, vt.hi] into the `into` (field, state) `name` of type `type`.
+  void warnStore(const Term* r, const ValueType& vt, const char* value, const char* into, const std::string& name,
+                 const TypeSpec& type);
   // Stops once a term has grown past the limits of term.h (O(1) unless it
   // stops); the goals are reduced by now, so the message has no chain of goals.
   void checkGrowth(Loc at, const char* what) {

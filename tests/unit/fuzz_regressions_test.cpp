@@ -51,3 +51,21 @@ TEST(FuzzRegressions, HarnessCatchesAnUnlocatedError) {
 }
 
 }  // namespace
+
+// Programs with state through the harness (the vector has their states too,
+// and every next value must lie in its state's type): the seed the fuzzer
+// starts from and the examples.
+TEST(FuzzRegressions, ProgramsWithStateReplay) {
+  for (const char* rel : {"fuzz/corpus/state.gapps", "rules/line_follower.gapps", "rules/door.gapps"}) {
+    SCOPED_TRACE(rel);
+    std::ifstream in(fs::path(GAPPS_SOURCE_DIR) / rel, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    const std::string data = ss.str();
+    ASSERT_FALSE(data.empty());
+    // Both of the harness's modes: it takes --strict from the input's length.
+    gapps::fuzz::runOne(reinterpret_cast<const uint8_t*>(data.data()), data.size());
+    const std::string more = data + " ";
+    gapps::fuzz::runOne(reinterpret_cast<const uint8_t*>(more.data()), more.size());
+  }
+}
