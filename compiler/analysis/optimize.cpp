@@ -26,15 +26,7 @@ namespace gapps {
 namespace {
 
 z3::check_result ask(z3::solver& s, const z3::expr_vector& as, OptimizeReport& r) {
-  ++r.queries;
-  z3::check_result a;
-  try {
-    a = s.check(as);
-  } catch (const z3::exception&) {
-    a = z3::unknown;
-  }
-  if (a == z3::unknown) ++r.unknowns;
-  return a;
+  return checkCounted(s, as, r.queries, r.unknowns);
 }
 
 }  // namespace
@@ -223,6 +215,7 @@ Program optimizeProgram(const Program& p, const CheckOptions& o, OptimizeReport*
   q.dag = p.dag;  // new conditions are appended; existing node ids stay valid
   q.emptyGoals = p.emptyGoals;
   q.stringTables = p.stringTables;
+  q.next = p.next;  // over the action as stored, which -O keeps for every input and state
   Optimizer(p, q, o, r).run();
   r.condNodesBefore = conditionNodeCount(p);
   r.condNodesAfter = conditionNodeCount(q);

@@ -249,8 +249,11 @@ void FrontEnd::defrex(const SExpr* f) {
       d.isParam.push_back(false);
     }
   }
-  scope.defrexBody = true;
+  rexCtx_ = RexContext::Defrex;
+  rexDef_ = &d;
   d.body = rex(body, scope);
+  rexCtx_ = RexContext::Goal;
+  rexDef_ = nullptr;
   d.nvars = scope.next;
   mod_.rexdefs[d.name].push_back(std::move(d));
 }

@@ -1,11 +1,12 @@
 // The front end: s-expressions of a file (and its includes) to a checked Module.
 //
 //   file  --reader-->  forms  --includes expanded-->  forms
-//   pass 1: module, declare-inputs, declare-action-vector, defconst, and the names
-//           of defrex functions (so that any form may use any of them)
-//   pass 2: defrex, defgoalr, defmergeability, defmerge, top-goal; every goal and
-//           Rex form is checked for shape (arity, known names) and converted to a
-//           template Term (module.h)
+//   pass 1: module, declare-inputs, declare-action-vector, defconst, the names
+//           of defrex functions (so that any form may use any of them), then
+//           declare-state (once every constant its :init may name is known)
+//   pass 2: defrex, defgoalr, defmergeability, defmerge, top-goal, defnext; every
+//           goal and Rex form is checked for shape (arity, known names) and
+//           converted to a template Term (module.h); then every state has its defnext
 // Goals are normalized on the way: `(do FIELD x)` names its field by index, ARGS
 // is always a bracketed list, and n-ary `and` folds left. Every error is located
 // and the passes go on after one, so that independent errors are all reported.
@@ -39,6 +40,7 @@ Module FrontEnd::run(int mainFile, const std::string& path) {
   if (broken_) return std::move(mod_);
   pass1(forms);
   pass2(forms);
+  checkDefnexts();
   if (!sawTopGoal_) diags_.error(Loc{mainFile, 1, 1, 0}, "the program has no 'top-goal'");
   return std::move(mod_);
 }
@@ -136,8 +138,11 @@ void FrontEnd::pass1(const std::vector<const SExpr*>& forms) {
     } else if (h == "defrex") {
       if (f->size() >= 2 && f->kids[1]->isList() && f->kids[1]->size() >= 1 && f->kids[1]->kids[0]->isSym())
         rexNames_.insert(f->kids[1]->kids[0]->text);
+    } else if (h == "declare-state") {
+      stateForms_.push_back(f);
     }
   }
+  for (const SExpr* f : stateForms_) declareState(f);
   mod_.mergeability.resize(mod_.fields.size());
   mod_.merge.resize(mod_.fields.size());
 }
@@ -145,9 +150,9 @@ void FrontEnd::pass1(const std::vector<const SExpr*>& forms) {
 namespace {
 
 // The top-level forms, in the order the error for an unknown one lists them.
-const std::vector<std::string> kTopLevelForms = {"module", "declare-inputs", "declare-action-vector", "defconst",
-                                                 "defrex", "defgoalr", "defmergeability", "defmerge", "top-goal",
-                                                 "include"};
+const std::vector<std::string> kTopLevelForms = {"module", "declare-inputs", "declare-action-vector",
+                                                 "declare-state", "defconst", "defrex", "defgoalr",
+                                                 "defmergeability", "defmerge", "defnext", "top-goal", "include"};
 
 // "a, b or c"
 std::string wordList(const std::vector<std::string>& words) {
@@ -162,7 +167,9 @@ void FrontEnd::pass2(const std::vector<const SExpr*>& forms) {
   for (const SExpr* f : forms) {
     if (diags_.tooMany()) throw FatalError{};
     const std::string& h = f->head();
-    if (h == "module" || h == "declare-inputs" || h == "declare-action-vector" || h == "defconst") continue;
+    if (h == "module" || h == "declare-inputs" || h == "declare-action-vector" || h == "defconst" ||
+        h == "declare-state")
+      continue;
     if (h == "defrex")
       defrex(f);
     else if (h == "defgoalr")
@@ -171,6 +178,8 @@ void FrontEnd::pass2(const std::vector<const SExpr*>& forms) {
       defmergeFn(f, h == "defmerge");
     else if (h == "top-goal")
       topGoal(f);
+    else if (h == "defnext")
+      defnext(f);
     else if (f->isList())
       diags_.error(f->loc, fmt::format("unknown top-level form '{}': expected {}{}", h.empty() ? toString(f) : h,
                                        wordList(kTopLevelForms), didYouMean(h, kTopLevelForms)));

@@ -3,6 +3,7 @@
 //
 //   frontend.cpp      files, includes and the two passes over the forms
 //   declarations.cpp  module, inputs, fields, constants, defrex, defgoalr, merges, top-goal
+//   state.cpp         declare-state and defnext (LANGUAGE.md, "State")
 //   syntax.cpp        the syntax of patterns, Rex expressions and goals, to template terms
 //                     and goal trees (ir/goal.h)
 #pragma once
@@ -24,7 +25,6 @@ struct Scope {
   std::map<std::string, int> vars;    // ?x -> template variable
   std::map<std::string, int> params;  // Rex parameter -> template variable
   int next = 0;
-  bool defrexBody = false;  // a field read here is decided at each call (ir/names.h)
   int var(const std::string& n) {
     auto it = vars.find(n);
     if (it != vars.end()) return it->second;
@@ -71,6 +71,15 @@ private:
   void defmergeFn(const SExpr* f, bool isMerge);
   void topGoal(const SExpr* f);
 
+  // ---- state (state.cpp) -------------------------------------------------------
+  void declareState(const SExpr* f);
+  bool parseInit(const SExpr* v, StateDecl& sd);
+  // A state's name against every other kind of name (after pass 1).
+  bool stateNameFree(const SExpr* name);
+  void defnext(const SExpr* f);
+  // Every state has its defnext (after pass 2).
+  void checkDefnexts();
+
   // ---- syntax of patterns, Rex and goals (syntax.cpp) ------------------------
   int fieldRef(const SExpr* e);
   const Term* normalizePattern(const Term* p);
@@ -99,6 +108,14 @@ private:
   std::set<std::string> included_;
   bool sawTopGoal_ = false;
   bool broken_ = false;  // a file read had a bracket error (readForms): no form is checked
+  // Where the Rex expression being read stands: what it may read (fields in
+  // a defnext; ?variables not there) and what a defrex body records.
+  enum class RexContext { Goal, Defrex, Defnext };
+  RexContext rexCtx_ = RexContext::Goal;
+  RexDef* rexDef_ = nullptr;  // the defrex whose body is being read
+  std::vector<const SExpr*> stateForms_;  // pass 1: read once every constant is known
+  std::map<std::string, Loc> defnextSeen_;  // state -> its defnext
+  std::set<std::string> refusedStates_;     // declared with an error: their defnext is not one more
 };
 
 }  // namespace gapps::front

@@ -28,6 +28,14 @@ int FrontEnd::fieldRef(const SExpr* e) {
   if (e->isSym()) {
     int i = mod_.fieldIndex(e->text);
     if (i >= 0) return i;
+    if (int si = mod_.stateIndex(e->text); si >= 0) {
+      diags_.error(e->loc,
+                   fmt::format("'{}' is a state, not an action field: a state takes its next value from its "
+                               "'defnext' alone",
+                               e->text),
+                   {{mod_.states[static_cast<size_t>(si)].loc, "the state is declared here"}});
+      return -1;
+    }
     std::string names;
     std::vector<std::string> fields;
     for (const auto& fd : mod_.fields) {
@@ -76,9 +84,35 @@ const Term* FrontEnd::pattern(const SExpr* e, Scope& scope) {
 
 const Term* FrontEnd::boundSymbol(const SExpr* e, Scope& scope) {
   const std::string& n = e->text;
-  if (n[0] == '?') return terms_.var(scope.var(n), terms_.intern(n), e->loc);
+  if (n[0] == '?') {
+    if (rexCtx_ == RexContext::Defnext) {
+      diags_.error(e->loc, fmt::format("compile-time variable '{}' in a 'defnext': a next value is one run-time "
+                                       "expression, and nothing binds a variable there",
+                                       n));
+      return terms_.integer(0, e->loc);
+    }
+    return terms_.var(scope.var(n), terms_.intern(n), e->loc);
+  }
   if (auto it = scope.params.find(n); it != scope.params.end()) return terms_.var(it->second, terms_.intern(n), e->loc);
   if (const Term* v = readConst(n)) {
+    if (int fi = mod_.fieldIndex(n); fi >= 0) {
+      // In a defnext a field's name reads the field: a constant of that name
+      // too is ambiguous there (LANGUAGE.md), where everywhere else the
+      // constant is meant (fields are no values outside a defnext).
+      if (rexCtx_ == RexContext::Defnext) {
+        diags_.error(e->loc,
+                     fmt::format("'{}' is both an action field and a constant: a 'defnext' reads fields by name, "
+                                 "so rename one of them",
+                                 n),
+                     {{mod_.fields[static_cast<size_t>(fi)].loc, "the field is declared here"},
+                      {mod_.consts.at(n).loc, "the constant is defined here"}});
+        return terms_.integer(0, e->loc);
+      }
+      if (rexCtx_ == RexContext::Defrex && rexDef_ && !rexDef_->fieldConstClash.valid()) {
+        rexDef_->fieldConstClash = e->loc;
+        rexDef_->fieldConstName = n;
+      }
+    }
     return v->kind == TermKind::Int ? terms_.integer(v->ival, e->loc) : terms_.sym(*v->name, e->loc);
   }
   return nullptr;
@@ -94,10 +128,15 @@ const Term* FrontEnd::rex(const SExpr* e, Scope& scope) {
     case SExprKind::Symbol: {
       const std::string& n = e->text;
       if (const Term* b = boundSymbol(e, scope)) return b;
+      if (n == "error" && rexCtx_ == RexContext::Defnext) {
+        diags_.error(e->loc, "'error' cannot be read in a 'defnext': it is an output of the circuit, and a "
+                             "defnext reads the inputs, the states and the action fields");
+        return terms_.integer(0, e->loc);
+      }
       // The one lookup of a name read in Rex (ir/names.h), as the lowering does after expansion.
       RexNameLookup l = lookupRexName(mod_, n, nameScope(scope));
       if (l.ok()) return terms_.sym(n, e->loc);
-      diags_.error(e->loc, l.error);
+      diags_.error(e->loc, l.error, l.notes);
       return terms_.integer(0, e->loc);
     }
     case SExprKind::List: {
@@ -157,7 +196,9 @@ RexNameScope FrontEnd::nameScope(const Scope& s) const {
   RexNameScope out;
   for (const auto& [n, v] : s.params) out.params.push_back(n);
   out.functions = &rexNames_;
-  out.fieldsAtCall = s.defrexBody;
+  out.fields = rexCtx_ == RexContext::Defnext  ? RexNameScope::Fields::Yes
+               : rexCtx_ == RexContext::Defrex ? RexNameScope::Fields::AtCall
+                                               : RexNameScope::Fields::No;
   return out;
 }
 

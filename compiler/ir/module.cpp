@@ -25,4 +25,10 @@ int Module::inputIndex(const std::string& n) const {
   return -1;
 }
 
+int Module::stateIndex(const std::string& n) const {
+  for (size_t i = 0; i < states.size(); ++i)
+    if (states[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
 }  // namespace gapps

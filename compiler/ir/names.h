@@ -8,8 +8,9 @@
 // everywhere and its error reads the same: an action field is an output (and
 // the message shows how to remember one in a state), a defrex name is a
 // function, and an unknown name gets the near names in scope. A defnext body
-// (LANGUAGE.md, "State") is the one place that may read a field: that rule
-// belongs here, in lookupRexName, and nowhere else.
+// (LANGUAGE.md, "State") is the one place that may read a field, directly or
+// through a defrex it calls: that rule is RexNameScope::fields, here and
+// nowhere else.
 #pragma once
 
 #include <set>
@@ -23,9 +24,10 @@ namespace gapps {
 enum class RexNameKind {
   Literal,   // true, false
   Input,     // a declared input
+  State,     // a declared state: its value in the current step, read as an input is
   Constant,  // a defconst (the front end substitutes its value)
   Parameter, // a Rex parameter in scope (the front end binds it)
-  Field,     // an action field: not readable here
+  Field,     // an action field: readable only where RexNameScope::fields allows
   Function,  // a defrex name used as a value
   Unknown,
 };
@@ -35,15 +37,17 @@ enum class RexNameKind {
 struct RexNameScope {
   std::vector<std::string> params;
   const std::set<std::string>* functions = nullptr;
-  // A defrex body: whether a field may be read there depends on the call (a
-  // defnext's may, a goal's may not, STATE.md), so it is decided where the
-  // body is expanded, by this same lookup.
-  bool fieldsAtCall = false;
+  // Whether an action field may be read: not in a goal's expressions (No);
+  // in a defrex body, decided at each call by this same lookup where the body
+  // is expanded (AtCall: a defnext's call may, a goal's may not, STATE.md); in
+  // a defnext, and in a defrex body expanded from one (Yes).
+  enum class Fields { No, AtCall, Yes } fields = Fields::No;
 };
 
 struct RexNameLookup {
   RexNameKind kind = RexNameKind::Unknown;
   std::string error;  // "" when the name may stand here; else the message for its place
+  std::vector<std::pair<Loc, std::string>> notes;  // with an error: where to look (a field's declaration)
   bool ok() const { return error.empty(); }
 };
 

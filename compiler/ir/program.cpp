@@ -10,6 +10,8 @@ namespace gapps {
 std::vector<std::string> Program::inputNames() const {
   std::vector<std::string> v;
   for (const auto& i : module->inputs) v.push_back(i.name);
+  for (const auto& s : module->states) v.push_back(s.name);
+  for (const auto& f : module->fields) v.push_back(f.name);
   return v;
 }
 
@@ -40,6 +42,7 @@ std::string printProgram(const Program& p, const SourceManager& sm, const PrintO
     root(pd.cond);
     for (const Merge& m : pd.merges) root(m.out);
   }
+  for (NodeId n : p.next) root(n);
   while (!stack.empty()) {
     NodeId n = stack.back();
     stack.pop_back();
@@ -72,6 +75,20 @@ std::string printProgram(const Program& p, const SourceManager& sm, const PrintO
     }
   // Name a shared node once it would print as more than a few symbols; ids
   // increase topologically, so definitions come out before their uses.
+  // A defnext's test of a string field is on its table index (Op::Field):
+  // printed with the string, as written.
+  for (size_t i = 0; i < dag.size() && p.hasState(); ++i) {
+    const Node& n = dag.node(static_cast<NodeId>(i));
+    if (!reach[i] || (n.op != Op::Eq && n.op != Op::Ne) || dag.node(n.args[0]).op != Op::Field) continue;
+    const size_t f = static_cast<size_t>(dag.node(n.args[0]).value);
+    if (p.fields()[f].type.kind != VType::Str || !dag.isConst(n.args[1])) continue;
+    std::string s = "\"";
+    for (char c : p.stringTables[f][static_cast<size_t>(dag.node(n.args[1]).value)]) {
+      if (c == '"' || c == '\\') s += '\\';
+      s += c;
+    }
+    named.emplace(static_cast<NodeId>(i), fmt::format("({} {} {}\")", opName(n.op), p.fields()[f].name, s));
+  }
   std::vector<int> size(dag.size(), 1);
   std::vector<char> define(dag.size(), 0);
   for (size_t i = 0; i < dag.size(); ++i) {
@@ -98,7 +115,9 @@ std::string printProgram(const Program& p, const SourceManager& sm, const PrintO
     return d;
   };
   std::string out;
-  out += fmt::format("; program '{}': {} inputs, {} fields, {} pairs\n", p.module->name, p.inputs().size(),
+  out += fmt::format("; program '{}': {} inputs, {}{} fields, {} pairs\n", p.module->name, p.inputs().size(),
+                     p.hasState() ? fmt::format("{} state{}, ", p.states().size(), p.states().size() == 1 ? "" : "s")
+                                  : "",
                      p.fields().size(), p.pairs.size());
   out += definitions(-1, "");
   auto pairLine = [&](size_t k, const std::string& indent) {
@@ -114,8 +133,15 @@ std::string printProgram(const Program& p, const SourceManager& sm, const PrintO
     if (!any) out += " (no field)";
     out += fmt::format("  ; {} at {}\n", pr.origin.goal, sm.format(pr.origin.formLoc));
   };
+  // A state's next value: its defnext (ir/program.h, Program::next).
+  auto nextLines = [&]() {
+    for (size_t s = 0; s < p.next.size(); ++s)
+      out += fmt::format("next {} = {}  ; defnext at {}\n", p.states()[s].name, dag.print(p.next[s], inputs, &named),
+                         sm.format(p.states()[s].nextLoc));
+  };
   if (!p.factored()) {
     for (size_t k = 0; k < p.pairs.size(); ++k) pairLine(k, "");
+    nextLines();
     out += fmt::format("{} pairs\n", p.pairs.size());
     return out;
   }
@@ -144,6 +170,7 @@ std::string printProgram(const Program& p, const SourceManager& sm, const PrintO
     }
   };
   block(block, p.top, "");
+  nextLines();
   const uint64_t flat = flatCount(p, p.top);
   out += fmt::format("{} pairs in {} product{} ({} flat pairs)\n", p.pairs.size(), p.products.size(), p.products.size() == 1 ? "" : "s",
                      flat == UINT64_MAX ? std::string("over 2^64") : std::to_string(flat));

@@ -273,9 +273,10 @@ TEST(NearMiss, UnknownNamesFunctionsFieldsFormsAndTypes) {
 // ---- a field read where it cannot be: one wording everywhere --------------------
 
 TEST(FieldRead, EveryPlaceANameIsLookedUpSaysItIsAnActionFieldAndHowToRememberIt) {
-  const std::string says =
-      "'left-speed' is an action field: fields are outputs and cannot be read here; to remember it, declare a state "
-      "and give it the field in a defnext: (declare-state (last-left-speed int)) (defnext last-left-speed left-speed)";
+  const std::string says = "'left-speed' is an action field: fields are outputs and cannot be read here";
+  const std::string how =
+      "note: to remember its value, declare a state and set it in a defnext, as in (declare-state (last-left-speed "
+      "int)) (defnext last-left-speed left-speed), then read 'last-left-speed'";
   const char* places[] = {
       "(top-goal (if (< left-speed 30) (do right-speed 0)))",             // a condition
       "(top-goal (do right-speed (+ left-speed 1)))",                     // a do value
@@ -287,6 +288,7 @@ TEST(FieldRead, EveryPlaceANameIsLookedUpSaysItIsAnActionFieldAndHowToRememberIt
     auto c = compile(robot(p));
     EXPECT_FALSE(c->ok()) << p;
     EXPECT_TRUE(has(c->diags.render(), says)) << p << "\n" << c->diags.render();
+    EXPECT_TRUE(has(c->diags.render(), how)) << p << "\n" << c->diags.render();
   }
   // The lookup itself (ir/names.h), as both the front end and the lowering ask it.
   auto c = compile(robot("(top-goal (do left-speed 1))"));
@@ -296,13 +298,18 @@ TEST(FieldRead, EveryPlaceANameIsLookedUpSaysItIsAnActionFieldAndHowToRememberIt
   EXPECT_EQ(lookupRexName(m, "left-speed", {}).kind, RexNameKind::Field);
   EXPECT_EQ(lookupRexName(m, "left-speed", {}).error, says);
   RexNameScope body;
-  body.fieldsAtCall = true;  // a defrex body: decided at each call
+  body.fields = RexNameScope::Fields::AtCall;  // a defrex body: decided at each call
   EXPECT_TRUE(lookupRexName(m, "left-speed", body).ok());
-  // A string field cannot be remembered in a state: it says so.
+  RexNameScope next;
+  next.fields = RexNameScope::Fields::Yes;  // a defnext
+  EXPECT_TRUE(lookupRexName(m, "left-speed", next).ok());
+  // A string field is remembered by a bool state of a comparison: the note says so.
   auto s = compile("(declare-inputs (x (int 8)))\n(declare-action-vector (speech string))\n"
                    "(top-goal (if (= speech \"hi\") (do speech \"yo\")))\n");
-  EXPECT_TRUE(has(s->diags.render(), "'speech' is an action field: fields are outputs and cannot be read here (and a "
-                                     "string field cannot be remembered in a state"))
+  EXPECT_TRUE(has(s->diags.render(), "'speech' is an action field: fields are outputs and cannot be read here"))
+      << s->diags.render();
+  EXPECT_TRUE(has(s->diags.render(), "to remember what it was, declare a state and set it in a defnext, as in "
+                                     "(declare-state (last-speech bool)) (defnext last-speech (= speech \"...\"))"))
       << s->diags.render();
 }
 
